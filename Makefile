@@ -13,10 +13,11 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e ".[dev]"
 	@touch $(STAMP)
 
-## The main job: the GL-Robot design report (the benchmark suite joins it in later releases).
+## The main job: the GL-Robot design report and the default benchmark suite's report.
 bench: $(STAMP)
 	@mkdir -p $(OUT)
 	$(PY) -m glbench mechanism --json $(OUT)/mechanism.json
+	$(PY) -m glbench bench --out $(OUT)/bench
 
 ## Lint, type-check, then the test suite on both cores (slow studies excluded).
 test: $(STAMP) lint

@@ -217,6 +217,66 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_run(args: argparse.Namespace) -> int:
+    from glbench.bench.report import load_report
+    from glbench.bench.runner import expand, run_suite
+    from glbench.bench.spec import resolve
+
+    suite = resolve(args.name)
+    trials = expand(suite, args.seed)
+    print(f"{suite.name}: {len(suite.tasks)} task(s), {len(trials)} trials, seed {args.seed}, {args.fidelity} fidelity")
+    path = run_suite(suite, args.out, seed=args.seed, workers=args.workers, fidelity=args.fidelity)
+    report = load_report(path)
+    for agg in report["aggregates"]:
+        figs = ", ".join(
+            f"{k} {v['mean']:.4g}±{v['std']:.2g}" for k, v in agg["figures"].items() if k.endswith(("_n", "_m"))
+        )
+        outcomes = ", ".join(f"{k} {v}" for k, v in agg["outcomes"].items())
+        point = ", ".join(f"{k}={v}" for k, v in agg["point"].items())
+        print(f"  {agg['task']} [{point}]: {outcomes}; {figs}")
+    print(f"wrote {path} ({report['wall_s']:.1f} s)")
+    return 0
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    args.name = args.suite
+    return _cmd_run(args)
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    from glbench.bench.kinds import KINDS
+    from glbench.bench.spec import load_task, suite_names, task_names
+
+    if args.what == "tasks":
+        for name in task_names():
+            t = load_task(name)
+            print(f"{name:24s} {t.kind:10s} v{t.version}  {t.description}")
+    elif args.what == "suites":
+        for name in suite_names():
+            print(name)
+    elif args.what == "kinds":
+        for name, kind in sorted(KINDS.items()):
+            print(f"{name:12s} {(kind.__doc__ or '').strip().splitlines()[0]}")
+    else:
+        from glbench.objects import object_set
+
+        objs = object_set()
+        for name in objs.names():
+            spec = objs.spec(name)
+            print(f"{name:28s} {spec.category:9s} {spec.mass_kg * 1e3:9.1f} g")
+    return 0
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {value}")
+    return value
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="glbench", description="GL-Robot grasping benchmark")
     parser.add_argument("--version", action="version", version=f"glbench {__version__}")
@@ -249,6 +309,27 @@ def _build_parser() -> argparse.ArgumentParser:
     val.add_argument("--no-convergence", action="store_true", help="skip the convergence study")
     val.add_argument("--quick", action="store_true", help="one pose, one force, one enveloping grasp (under a minute)")
     val.set_defaults(func=_cmd_validate)
+    run = sub.add_parser("run", help="run a task or a suite (tasks/, tasks/suites/) and write its report")
+    run.add_argument("name", metavar="TASK|SUITE", help="a task or suite name, or a task spec's .toml path")
+    run.add_argument("--out", default="results/run", help="output folder (resumed if it holds this run)")
+    run.add_argument("--workers", type=_positive_int, default=None, help="worker processes (default: all cores)")
+    run.add_argument("--seed", type=int, default=0, help="the suite seed; each trial's seed derives from it")
+    run.add_argument(
+        "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"
+    )
+    run.set_defaults(func=_cmd_run)
+    bench = sub.add_parser("bench", help="run the default suite (what `make bench` calls) and write its report")
+    bench.add_argument("--suite", default="quick", help="the suite (default quick)")
+    bench.add_argument("--out", default="results/bench", help="output folder (resumed if it holds this run)")
+    bench.add_argument("--workers", type=_positive_int, default=None, help="worker processes (default: all cores)")
+    bench.add_argument("--seed", type=int, default=0, help="the suite seed")
+    bench.add_argument(
+        "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"
+    )
+    bench.set_defaults(func=_cmd_bench)
+    lst = sub.add_parser("list", help="list tasks, suites, task kinds or objects")
+    lst.add_argument("what", choices=("tasks", "suites", "kinds", "objects"))
+    lst.set_defaults(func=_cmd_list)
     return parser
 
 

@@ -135,18 +135,7 @@ def _settle(name: str, rest: str, fidelity: str) -> None:
         world.close()
 
 
-REST_NAMES = [
-    pytest.param(
-        n,
-        marks=pytest.mark.xfail(strict=True, reason="known: the gamepad settles 6.9° off its designed resting pose"),
-    )
-    if n == "gamepad"
-    else n
-    for n in NAMES
-]
-
-
-@pytest.mark.parametrize("name", REST_NAMES)
+@pytest.mark.parametrize("name", NAMES)
 def test_object_rests_on_the_table_within_2_s(name):
     for rest in OBJECTS.spec(name).rest_poses:
         _settle(name, rest.name, "transmission")

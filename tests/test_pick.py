@@ -30,8 +30,8 @@ def test_every_object_lifts_in_a_canonical_grasp(name):
     results = [run_pick(name, g.name) for g in spec.grasps]
     for r in results:
         print(
-            f"{name}/{r.grasp}: {r.outcome} lifted {r.lifted_m * 1e3:.1f} mm peak {r.peak_normal_n:.1f} N "
-            f"hold {r.hold_normal_n:.1f} N mode {r.mode}"
+            f"{name}/{r.grasp}: {r.outcome} lifted {r.lifted_m * 1e3:.1f} mm peak {r.peak_squeeze_n:.1f} N "
+            f"hold {r.hold_squeeze_n:.1f} N mode {r.mode}"
         )
     if any(not g.expect_lift for g in spec.grasps):
         assert all(r.outcome != "lifted" for r in results)

@@ -5,6 +5,7 @@ line is clipped by every face plane of every piece).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -46,10 +47,14 @@ def _clip(piece: trimesh.Trimesh, origin: Array, direction: Array, rot: Array) -
     return (lo, hi) if lo < hi else None
 
 
-def closing_interval(built: BuiltObject, grasp: GraspSpec, reach_m: float) -> tuple[float, float]:
+def closing_interval(
+    built: BuiltObject, grasp: GraspSpec, reach_m: float, heights_m: tuple[float, ...] = (0.0,)
+) -> tuple[float, float]:
     """The material's extent [m] along the closing direction, relative to the grasp
     centre, within ``reach_m`` of it (e.g. half the hand's opening): the pads meet the
-    object at its ends.
+    object at its ends. Lines are probed across the pad (:data:`PAD_LINES_M`) and at
+    each of ``heights_m`` (vertical offsets from the centre [m]: the pad's span, since a
+    pad taller than the grasp height meets the widest section it covers).
 
     Raises:
         ValueError: if no material lies on the closing line within reach.
@@ -61,8 +66,8 @@ def closing_interval(built: BuiltObject, grasp: GraspSpec, reach_m: float) -> tu
     lo, hi = math.inf, -math.inf
     for body in built.bodies:
         for piece in body.pieces:
-            for off in PAD_LINES_M:
-                span = _clip(piece, centre + off * across, direction, rot)
+            for off, dz in itertools.product(PAD_LINES_M, heights_m):
+                span = _clip(piece, centre + off * across + np.array([0.0, 0.0, dz]), direction, rot)
                 if span is None:
                     continue
                 a, b = max(span[0], -reach_m), min(span[1], reach_m)

@@ -142,9 +142,10 @@ class GraspSpec:
 
 @dataclass(frozen=True)
 class FragileSpec:
-    """The break criterion: the object is crushed when the total normal force that
-    the gripper puts on it exceeds ``crush_force_n`` [N]; ``source`` says where the
-    figure comes from."""
+    """The break criterion: the object is crushed when the gripper's squeeze force —
+    the larger of the two fingers' total normal forces on it, the load between a
+    compression tester's plates — exceeds ``crush_force_n`` [N]; ``source`` says where
+    the figure comes from."""
 
     crush_force_n: float
     source: str

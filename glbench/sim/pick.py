@@ -14,11 +14,13 @@ the object's height — is read for scoring only.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
 
-from glbench.driver import DriverCommand, MotorDriver
+from glbench.description.gl_robot import FINGERS
+from glbench.driver import DriverCommand, DriverReading, MotorDriver
 from glbench.errors import InvalidSimulation
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.kinematics import crank_angle, nut_position, parallel_joints
@@ -33,9 +35,10 @@ from glbench.sim.arm import ArmSim
 from glbench.sim.objects import load_object
 from glbench.sim.rig import GripperRig
 from glbench.sim.settings import settings_for
+from glbench.sim.truth import TruthSample
 from glbench.sim.world import World
 
-__all__ = ["GraspPlan", "PickResult", "plan_grasp", "run_pick"]
+__all__ = ["GraspPlan", "PickResult", "plan_grasp", "run_pick", "squeeze_n"]
 
 PRESHAPE_MARGIN_M = 0.012
 """Opening beyond the object's width on each side before closing."""
@@ -48,7 +51,16 @@ closer to the table than 0.3 mm — which is why a sheet of paper cannot be pinc
 FORCE_SAFETY = 2.5
 FORCE_RANGE_N = (3.0, 300.0)
 FAST_RPM = 1500.0
-"""Pre-closing speed to 1 mm a side short of the object (25 mm/s of nut travel)."""
+"""Pre-closing speed (25 mm/s of nut travel) to :data:`FAST_STOP_M` a side short of
+the object."""
+FAST_STOP_M = 0.004
+"""Where the fast move stops, a side short of the object's width by the model: the
+position loop's overshoot at 1500 rpm (~0.5 mm of gap) plus the model-to-simulation
+gap error (~1 mm, the pads' collision margins) — a 1 mm stop touched a 44 mm egg at
+speed and locked 25 N into the self-locking screw."""
+FAST_CURRENT_A = 1.0
+"""Current limit of the fast move: 4.5× the free-closing current, so a contact at
+speed cannot drive more than the model's ~50 N a finger."""
 SPEED_RPM = 60.0
 """The last millimetre at the paper's 60 rpm: the rotor's kinetic energy, which the
 self-locking screw turns into grip force on impact, is (60/600)² = 1 % of that at
@@ -97,13 +109,24 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
     spec = built.spec
     lo_t1, _ = parallel_theta1_range(params)
     max_gap = float(parallel_gap(params, lo_t1))
-    a, b = closing_interval(built, grasp, 0.5 * max_gap)
-    width = b - a
-    d = np.array([math.cos(grasp.yaw_rad), math.sin(grasp.yaw_rad), 0.0])
-    centre = np.asarray(grasp.center_m, dtype=float) + 0.5 * (a + b) * d
+    centre_z = float(grasp.center_m[2])
     reach = params.l1_m + params.l2_m + 0.5 * params.l3_m  # O1 → tcp along the approach
     mu = spec.friction
     force = float(np.clip(FORCE_SAFETY * spec.mass_kg * 9.81 / (2.0 * mu), *FORCE_RANGE_N))
+    if grasp.mode == "parallel":
+        height = spec.size_m[2]
+        clearance = max(MIN_TIP_CLEARANCE_M, min(TIP_CLEARANCE_M, 0.3 * height))
+        pad_z = max(centre_z, 0.5 * params.l3_m + clearance)
+        # the pad covers the distal phalanx: it meets the widest section over its length
+        half = 0.5 * params.l3_m
+        span = np.linspace(pad_z - half, pad_z + half, 9) - centre_z
+        heights = (0.0, *(float(h) for h in span))  # and the centre's own line
+    else:
+        heights = (0.0,)
+    a, b = closing_interval(built, grasp, 0.5 * max_gap, heights)
+    width = b - a
+    d = np.array([math.cos(grasp.yaw_rad), math.sin(grasp.yaw_rad), 0.0])
+    centre = np.asarray(grasp.center_m, dtype=float) + 0.5 * (a + b) * d
     if grasp.mode == "enveloping":
         assert grasp.standoff_m is not None
         tcp_z = centre[2] + grasp.standoff_m - reach
@@ -112,9 +135,6 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
     else:
         t_contact = _theta1_for_gap(params, width)
         t_open = _theta1_for_gap(params, width + 2.0 * PRESHAPE_MARGIN_M)
-        height = spec.size_m[2]
-        clearance = max(MIN_TIP_CLEARANCE_M, min(TIP_CLEARANCE_M, 0.3 * height))
-        pad_z = max(float(centre[2]), 0.5 * params.l3_m + clearance)
         tcp_z = pad_z - params.l1_m * (1.0 - math.sin(t_contact))
         current = current_for_force(math.degrees(t_contact), force, params)
     # the fingers must still close: the free-closing current is 0.22 ± 0.04 A at 60 rpm
@@ -134,8 +154,11 @@ class PickResult:
         outcome: ``lifted`` or a named failure (``no_contact``, ``slipped_in_lift``,
             ``dropped_in_hold``, ``crushed``, ``invalid_simulation``).
         lifted_m: how far the object rose.
-        peak_normal_n: the largest total normal force on the object.
-        hold_normal_n: the total normal force at the end of the hold.
+        peak_squeeze_n: the largest squeeze force over the whole trial (averaged over
+            :data:`SQUEEZE_WINDOW_S`) — the larger of the two fingers' total normal
+            forces, the load between a compression tester's plates, which the fragile
+            objects' crush forces refer to.
+        hold_squeeze_n: the squeeze force at the end of the hold.
         mode: the grasp mode at the end (right finger).
         plan: the plan that was executed.
         detail: what broke, for an invalid simulation.
@@ -145,11 +168,44 @@ class PickResult:
     grasp: str
     outcome: str
     lifted_m: float
-    peak_normal_n: float
-    hold_normal_n: float
+    peak_squeeze_n: float
+    hold_squeeze_n: float
     mode: str
     plan: GraspPlan
     detail: str = ""
+
+
+def squeeze_n(truth: TruthSample) -> float:
+    """The squeeze force [N]: the larger of the two fingers' total normal forces."""
+    return max(truth.total_normal_n(f) for f in FINGERS)
+
+
+SQUEEZE_WINDOW_S = 0.005
+"""The squeeze force is averaged over 5 ms before its peak is taken: at the transmission
+fidelity's 50 solver iterations the contact impulse alternates from step to step
+(measured on the egg's hold: 16–52 N around a 28 N mean within 3 ms) — solver noise,
+not load; 5 ms is 10 steps and still resolves an impact (a pad stops in ~20 ms)."""
+
+
+class _Trial:
+    """The rig stepped at the control rate, with the peak of the windowed squeeze force
+    tracked (:data:`SQUEEZE_WINDOW_S`).
+    """
+
+    def __init__(self, rig: GripperRig) -> None:
+        self.rig = rig
+        self.peak_n = 0.0
+        self._window: deque[float] = deque(maxlen=max(1, round(SQUEEZE_WINDOW_S / rig.world.settings.timestep_s)))
+
+    def tick(self, command: DriverCommand) -> DriverReading:
+        reading = self.rig.tick(command)
+        self._window.append(squeeze_n(self.rig.truth()))
+        self.peak_n = max(self.peak_n, sum(self._window) / self._window.maxlen)  # type: ignore[operator]
+        return reading
+
+    def run(self, command: DriverCommand, duration_s: float) -> None:
+        for _ in range(round(duration_s / self.rig.world.settings.timestep_s)):
+            self.tick(command)
 
 
 def run_pick(
@@ -172,9 +228,9 @@ def run_pick(
     grasp = spec.grasps[0] if grasp_name is None else next(g for g in spec.grasps if g.name == grasp_name)
     plan = plan_grasp(objs, name, grasp, params)
     world = World(settings_for(fidelity), seed=seed)
-    peak = 0.0
+    dt = world.settings.timestep_s
     lifted = 0.0
-    truth = None
+    trial: _Trial | None = None
     try:
         kin = ArmKinematics(arm, fidelity=fidelity)
         tcp = np.asarray(plan.tcp_m)
@@ -183,42 +239,40 @@ def run_pick(
         sim = ArmSim(world, kin, above, params, hand_theta=(plan.theta1_open_rad, float(t2), float(t3)))
         obj = load_object(world, objs, name, (0.0, 0.0), rest_pose=grasp.rest_pose)
         rig = GripperRig(world, sim.gripper, MotorDriver(params, seed=seed), obj=obj.body, actors=[sim, obj])
+        trial = _Trial(rig)
         hold = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
-        rig.run(hold, 0.3)
+        trial.run(hold, 0.3)
         start_z = obj.frame_pose()[0][2]
         for q in kin.straight_line(above, tcp, step_m=0.005):
             sim.command(q)
-            rig.run(hold, 0.01)
-        rig.run(hold, 0.2)
+            trial.run(hold, 0.01)
+        trial.run(hold, 0.2)
         if plan.theta1_contact_rad is not None:
-            # fast to 1 mm a side short of the object (the model's nut travel), then slow
-            near = _theta1_for_gap(params, plan.width_m + 2.0e-3)
+            # fast to FAST_STOP_M a side short of the object (the model's nut travel), then slow
+            near = _theta1_for_gap(params, plan.width_m + 2.0 * FAST_STOP_M)
             travel = abs(_nut(params, near) - _nut(params, plan.theta1_open_rad))
             target = 2.0 * math.pi * travel / params.lead_screw_pitch_m
-            rig.run(DriverCommand(speed_rpm=FAST_RPM, current_limit_a=3.0, target_position_rad=target), 1.0)
+            trial.run(
+                DriverCommand(speed_rpm=FAST_RPM, current_limit_a=FAST_CURRENT_A, target_position_rad=target), 1.0
+            )
         close = DriverCommand(speed_rpm=SPEED_RPM, current_limit_a=plan.current_limit_a)
         quiet = 0
-        for _ in range(round(6.0 / world.settings.timestep_s)):
-            reading = rig.tick(close)
-            total = rig.truth().total_normal_n()
-            peak = max(peak, total)
-            quiet = quiet + 1 if (total > 0.0 and abs(reading.velocity_rad_s) < 1.0) else 0
-            if quiet * world.settings.timestep_s > 0.3:
+        for _ in range(round(6.0 / dt)):
+            reading = trial.tick(close)
+            touching = rig.truth().total_normal_n() > 0.0
+            quiet = quiet + 1 if (touching and abs(reading.velocity_rad_s) < 1.0) else 0
+            if quiet * dt > 0.3:
                 break
         if rig.truth().total_normal_n() <= 0.0:
-            return PickResult(name, grasp.name, "no_contact", 0.0, peak, 0.0, "none", plan)
+            return PickResult(name, grasp.name, "no_contact", 0.0, trial.peak_n, 0.0, "none", plan)
         for q in kin.straight_line(sim.joint_positions(), tcp + np.array([0.0, 0.0, lift_m]), step_m=0.002):
             sim.command(q)
-            for _ in range(round(0.01 / world.settings.timestep_s)):
-                rig.tick(close)
-                peak = max(peak, rig.truth().total_normal_n())
+            trial.run(close, 0.01)
         lifted_after_lift = obj.frame_pose()[0][2] - start_z
-        for _ in range(round(hold_s / world.settings.timestep_s)):
-            rig.tick(close)
-            peak = max(peak, rig.truth().total_normal_n())
+        trial.run(close, hold_s)
         truth = rig.truth()
         lifted = obj.frame_pose()[0][2] - start_z
-        if spec.fragile is not None and peak > spec.fragile.crush_force_n:
+        if spec.fragile is not None and trial.peak_n > spec.fragile.crush_force_n:
             outcome = "crushed"
         elif lifted_after_lift < 0.9 * lift_m:
             outcome = "slipped_in_lift"
@@ -226,8 +280,11 @@ def run_pick(
             outcome = "dropped_in_hold"
         else:
             outcome = "lifted"
-        return PickResult(name, grasp.name, outcome, float(lifted), peak, truth.total_normal_n(), truth.mode("r"), plan)
+        return PickResult(
+            name, grasp.name, outcome, float(lifted), trial.peak_n, squeeze_n(truth), truth.mode("r"), plan
+        )
     except InvalidSimulation as e:
+        peak = trial.peak_n if trial is not None else 0.0
         return PickResult(name, grasp.name, "invalid_simulation", float(lifted), peak, 0.0, "none", plan, str(e))
     finally:
         world.close()

@@ -10,9 +10,9 @@
       <restitution value="0.1"/>
     </contact>
     <inertial>
-      <origin xyz="0.000000 0.001897 0.024350" rpy="0 0 0"/>
+      <origin xyz="0.000000 0.003185 0.019944" rpy="0 0 0"/>
       <mass value="2.100000e-01"/>
-      <inertia ixx="1.423773e-04" ixy="7.395484e-14" ixz="7.039395e-14" iyy="4.001737e-04" iyz="-6.500807e-06" izz="5.025395e-04"/>
+      <inertia ixx="1.423777e-04" ixy="-4.320392e-14" ixz="5.772709e-14" iyy="4.000965e-04" iyz="5.888588e-06" izz="5.026103e-04"/>
     </inertial>
     <visual>
       <geometry><mesh filename="visual.obj"/></geometry>

@@ -1,0 +1,233 @@
+"""The trial runner: a suite expanded into trials, run in a pool of local processes,
+logged one JSON line per finished trial, resumable, and summarised in a report.
+
+Identity and seeds. A trial is (task, task version, entry, parameter point, repeat);
+its id is a hash of that identity, and its seed is derived from the suite seed and the
+id — never from its position in a list — so adding a task or a worker changes no
+other trial's numbers.
+
+The log. ``OUT/trials.jsonl`` gets one line per finished trial, flushed and synced as
+it is written; ``OUT/run.json`` records what the run is (suite, seed, fidelity, task
+specs). Restarting with the same output folder skips the trials already in the log
+(a torn last line, from a killed run, is dropped) and runs the rest; a folder holding
+a different run is refused. The report is rebuilt from the log alone, trials in id
+order, so a resumed run reports exactly what an uninterrupted one does.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import multiprocessing as mp
+import os
+import sys
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TextIO
+
+from glbench.bench.kinds import KINDS
+from glbench.bench.spec import SuiteSpec, TaskSpec
+from glbench.errors import GLBenchError, ParameterError
+
+__all__ = ["ENTRY", "LOG_NAME", "RUN_NAME", "Trial", "expand", "run_suite", "trial_seed"]
+
+LOG_NAME = "trials.jsonl"
+RUN_NAME = "run.json"
+ENTRY = "gl-robot/current-limit"
+"""The entry every kind runs for now: GL-Robot closed to a current limit set from the
+mechanism model (baseline grippers and estimators join as further entries)."""
+
+
+class RunError(GLBenchError):
+    """An output folder that holds another run, or an unreadable log."""
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial: its identity, id and seed."""
+
+    task: TaskSpec
+    entry: str
+    point: dict[str, Any]
+    repeat: int
+    trial_id: str
+    seed: int
+
+
+def _canonical(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"))
+
+
+def trial_seed(suite_seed: int, trial_id: str) -> int:
+    """The trial's seed: a hash of the suite seed and the trial's id (31 bits)."""
+    digest = hashlib.sha256(f"{suite_seed}:{trial_id}".encode()).digest()
+    return int.from_bytes(digest[:4], "big") & 0x7FFFFFFF
+
+
+def expand(suite: SuiteSpec, seed: int) -> list[Trial]:
+    """The suite's trials (task × entry × point × repeat), in a stable order."""
+    trials = []
+    for task in suite.tasks:
+        for point in KINDS[task.kind].points(task.params):
+            for repeat in range(task.repeats):
+                identity = {
+                    "task": task.name,
+                    "version": task.version,
+                    "entry": ENTRY,
+                    "point": point,
+                    "repeat": repeat,
+                }
+                tid = hashlib.sha256(_canonical(identity).encode()).hexdigest()[:16]
+                trials.append(Trial(task, ENTRY, point, repeat, tid, trial_seed(seed, tid)))
+    return trials
+
+
+def _run_one(args: tuple[Trial, str]) -> dict[str, Any]:
+    """Run one trial in a worker; any exception becomes the trial's recorded error."""
+    trial, fidelity = args
+    start = time.perf_counter()
+    try:
+        result = KINDS[trial.task.kind].run(trial.task.params, trial.point, trial.seed, fidelity)
+        outcome, figures, error = result.outcome, result.figures, None
+    except Exception as exc:  # a trial that raises is recorded, and the run goes on
+        outcome, figures, error = "error", {}, f"{type(exc).__name__}: {exc}"
+    return {
+        "trial_id": trial.trial_id,
+        "task": trial.task.name,
+        "task_version": trial.task.version,
+        "entry": trial.entry,
+        "point": trial.point,
+        "repeat": trial.repeat,
+        "seed": trial.seed,
+        "outcome": outcome,
+        "figures": figures,
+        "error": error,
+        "wall_s": time.perf_counter() - start,
+    }
+
+
+def _read_log(path: Path) -> list[dict[str, Any]]:
+    """The finished trials of a log; a torn last line (a killed run) is dropped and cut."""
+    if not path.exists():
+        return []
+    raw = path.read_bytes()
+    lines = raw.split(b"\n")
+    records = []
+    good = 0
+    for i, line in enumerate(lines):
+        if not line.strip():
+            good += len(line) + 1
+            continue
+        try:
+            records.append(json.loads(line))
+        except json.JSONDecodeError:
+            if i >= len(lines) - 2:  # the last line, torn by a kill
+                break
+            raise RunError(f"{path}: line {i + 1} is not JSON; the log is corrupt") from None
+        good += len(line) + 1
+    if good < len(raw):
+        with open(path, "r+b") as fh:
+            fh.truncate(min(good, len(raw)))
+    return records
+
+
+class _Progress:
+    """A one-line progress bar on stderr: trials done, rate, ETA."""
+
+    def __init__(self, total: int, done: int, stream: TextIO) -> None:
+        self.total, self.done, self.stream = total, done, stream
+        self.start_done = done
+        self.t0 = time.perf_counter()
+
+    def step(self) -> None:
+        self.done += 1
+        elapsed = time.perf_counter() - self.t0
+        rate = (self.done - self.start_done) / elapsed if elapsed > 0 else 0.0
+        eta = (self.total - self.done) / rate if rate > 0 else float("nan")
+        width = 30
+        filled = round(width * self.done / self.total) if self.total else width
+        bar = "#" * filled + "-" * (width - filled)
+        self.stream.write(f"\r[{bar}] {self.done}/{self.total} trials  {rate:.2f}/s  ETA {eta:5.0f} s")
+        if self.done == self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def run_suite(
+    suite: SuiteSpec,
+    out_dir: str | os.PathLike[str],
+    *,
+    seed: int = 0,
+    workers: int | None = None,
+    fidelity: str = "transmission",
+    progress: TextIO | None = sys.stderr,
+) -> Path:
+    """Run ``suite`` into ``out_dir`` (resuming what is there) and write its report;
+    returns the report's path.
+
+    Raises:
+        ParameterError: for a bad worker count or fidelity.
+        RunError: if ``out_dir`` holds a different run.
+    """
+    from glbench.bench.report import build_report, write_report
+    from glbench.sim.settings import settings_for
+
+    settings_for(fidelity)  # validates the name
+    n_workers = workers if workers is not None else (os.cpu_count() or 1)
+    if isinstance(n_workers, bool) or not isinstance(n_workers, int) or not 1 <= n_workers <= 256:
+        raise ParameterError("workers", f"must be an integer in [1, 256], got {n_workers!r}")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    run_info = {
+        "suite": suite.name,
+        "seed": seed,
+        "fidelity": fidelity,
+        "entries": [ENTRY],
+        "tasks": [t.to_dict() for t in suite.tasks],
+    }
+    run_path = out / RUN_NAME
+    if run_path.exists():
+        try:
+            previous = json.loads(run_path.read_text())
+        except json.JSONDecodeError:
+            raise RunError(f"{run_path}: not JSON; not a glbench run folder") from None
+        if previous != run_info:
+            raise RunError(
+                f"{out} holds a different run (suite, seed, fidelity or task specs differ); use another --out"
+            )
+    else:
+        from glbench.io import dumps_json, write_atomic
+
+        write_atomic(run_path, dumps_json(run_info))
+    trials = expand(suite, seed)
+    known = {t.trial_id for t in trials}
+    log_path = out / LOG_NAME
+    finished = {r["trial_id"]: r for r in _read_log(log_path) if r.get("trial_id") in known}
+    todo = [t for t in trials if t.trial_id not in finished]
+    bar = _Progress(len(trials), len(finished), progress) if progress is not None else None
+    start = time.perf_counter()
+    with open(log_path, "a") as log:
+        for record in _map(todo, fidelity, n_workers):
+            log.write(_canonical(record) + "\n")
+            log.flush()
+            os.fsync(log.fileno())
+            finished[record["trial_id"]] = record
+            if bar is not None:
+                bar.step()
+    records = [finished[t.trial_id] for t in sorted(trials, key=lambda t: t.trial_id)]
+    report = build_report(run_info, records, wall_s=time.perf_counter() - start, workers=n_workers)
+    path = out / "report.json"
+    write_report(path, report)
+    return path
+
+
+def _map(todo: list[Trial], fidelity: str, workers: int) -> Iterable[dict[str, Any]]:
+    jobs = [(t, fidelity) for t in todo]
+    if workers == 1 or len(jobs) <= 1:
+        yield from map(_run_one, jobs)
+        return
+    ctx = mp.get_context("spawn")  # fresh interpreters: no simulator state crosses a fork
+    with ctx.Pool(min(workers, len(jobs))) as pool:
+        yield from pool.imap_unordered(_run_one, jobs, chunksize=1)

@@ -1,0 +1,214 @@
+"""The benchmark runner: tasks as data, seeds from identity, determinism across worker
+counts, resuming a killed run, reports against their schema, and bad input."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from glbench.bench.kinds import KINDS
+from glbench.bench.report import VOLATILE_KEYS, ReportError, load_report
+from glbench.bench.runner import LOG_NAME, expand, run_suite
+from glbench.bench.spec import SuiteSpec, load_suite, load_task, parse_task, suite_names, task_names
+from glbench.cli import main
+
+SQUEEZE = """name = "squeeze-test"
+version = 1
+kind = "squeeze"
+repeats = {repeats}
+
+[params]
+theta1_deg = [50.0]
+set_force_n = {forces}
+settle_s = 2.0
+average_s = 0.3
+"""
+
+
+def _task_file(tmp_path: Path, forces: str = "[60.0, 120.0]", repeats: int = 1) -> Path:
+    path = tmp_path / "squeeze-test.toml"
+    path.write_text(SQUEEZE.format(forces=forces, repeats=repeats))
+    return path
+
+
+def _stable(report: dict) -> dict:
+    out = {k: v for k, v in report.items() if k not in VOLATILE_KEYS}
+    out["trials"] = [{k: v for k, v in t.items() if k != "wall_s"} for t in report["trials"]]
+    return out
+
+
+def test_every_committed_task_and_suite_loads():
+    assert {"quick", "paper", "full"} <= set(suite_names())
+    for name in task_names():
+        assert load_task(name).name == name
+    for name in suite_names():
+        assert load_suite(name).tasks
+
+
+def test_the_quick_suite_has_every_implemented_kind():
+    assert {t.kind for t in load_suite("quick").tasks} == set(KINDS)
+
+
+def test_the_paper_squeeze_task_is_table_iii():
+    t = load_task("squeeze-parallel")
+    assert t.params["theta1_deg"] == [40.0, 50.0, 60.0]
+    assert t.params["set_force_n"] == [50.0 + 25.0 * i for i in range(7)]
+    assert t.repeats == 30
+    assert len(expand(SuiteSpec("s", (t,)), 0)) == 3 * 7 * 30
+
+
+def test_seeds_come_from_identity_not_position():
+    a, b = load_task("squeeze-quick"), load_task("pick-lift-quick")
+    both = {t.trial_id: t.seed for t in expand(SuiteSpec("s", (a, b)), 7)}
+    alone = {t.trial_id: t.seed for t in expand(SuiteSpec("s", (b,)), 7)}
+    assert alone.items() <= both.items()
+    other_seed = {t.trial_id: t.seed for t in expand(SuiteSpec("s", (b,)), 8)}
+    assert other_seed.keys() == alone.keys() and other_seed != alone
+    assert len(set(both)) == len(both)
+
+
+def test_same_seed_same_report_with_one_worker_and_with_two(tmp_path):
+    task = load_task(str(_task_file(tmp_path)))
+    suite = SuiteSpec(task.name, (task,))
+    r1 = load_report(run_suite(suite, tmp_path / "w1", seed=3, workers=1, progress=None))
+    r2 = load_report(run_suite(suite, tmp_path / "w2", seed=3, workers=2, progress=None))
+    assert _stable(r1) == _stable(r2)
+    assert [t["outcome"] for t in r1["trials"]] == ["success", "success"]
+    # the current-limit close lands near the set force (the model's current for it)
+    for t in r1["trials"]:
+        assert abs(t["figures"]["deviation_rate"]) < 0.25, t
+    r3 = load_report(run_suite(suite, tmp_path / "w3", seed=4, workers=1, progress=None))
+    assert [t["seed"] for t in r3["trials"]] != [t["seed"] for t in r1["trials"]]
+
+
+def test_a_run_killed_part_way_resumes_to_the_same_report(tmp_path):
+    path = _task_file(tmp_path, forces="[60.0, 90.0, 120.0]")
+    cmd = [sys.executable, "-m", "glbench", "run", str(path), "--workers", "1", "--seed", "5"]
+    whole = tmp_path / "whole"
+    subprocess.run([*cmd, "--out", str(whole)], check=True, capture_output=True, timeout=300)
+    killed = tmp_path / "killed"
+    proc = subprocess.Popen([*cmd, "--out", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = killed / LOG_NAME
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and not (log.exists() and log.read_text().count("\n") >= 1):
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done_before = log.read_text().count("\n")
+    assert 1 <= done_before < 3
+    assert not (killed / "report.json").exists()
+    subprocess.run([*cmd, "--out", str(killed)], check=True, capture_output=True, timeout=300)
+    lines = [json.loads(x) for x in log.read_text().splitlines()]
+    assert len(lines) == 3 and len({x["trial_id"] for x in lines}) == 3  # no trial ran twice
+    assert _stable(load_report(killed / "report.json")) == _stable(load_report(whole / "report.json"))
+
+
+def test_a_torn_last_log_line_is_dropped(tmp_path):
+    task = load_task(str(_task_file(tmp_path, forces="[60.0]")))
+    suite = SuiteSpec(task.name, (task,))
+    out = tmp_path / "run"
+    run_suite(suite, out, workers=1, progress=None)
+    log = out / LOG_NAME
+    good = log.read_text()
+    log.write_text(good + '{"trial_id": "abc", "outc')
+    report = load_report(run_suite(suite, out, workers=1, progress=None))
+    assert len(report["trials"]) == 1
+    assert log.read_text() == good
+
+
+def test_a_trial_that_raises_is_recorded_and_the_run_goes_on(tmp_path, monkeypatch):
+    task = load_task(str(_task_file(tmp_path)))
+    real = KINDS["squeeze"].run
+
+    def flaky(params, point, seed, fidelity):
+        if point["set_force_n"] == 60.0:
+            raise RuntimeError("the fixture fell over")
+        return real(params, point, seed, fidelity)
+
+    monkeypatch.setattr(KINDS["squeeze"], "run", flaky)
+    report = load_report(run_suite(SuiteSpec(task.name, (task,)), tmp_path / "r", workers=1, progress=None))
+    by_force = {t["point"]["set_force_n"]: t for t in report["trials"]}
+    assert by_force[60.0]["outcome"] == "error"
+    assert "the fixture fell over" in by_force[60.0]["error"]
+    assert by_force[120.0]["outcome"] == "success"
+
+
+def test_a_folder_holding_another_run_is_refused(tmp_path, capsys):
+    path = _task_file(tmp_path, forces="[60.0]")
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(out), "--workers", "1"]) == 0
+    before = (out / "report.json").read_bytes()
+    assert main(["run", str(path), "--out", str(out), "--workers", "1", "--seed", "9"]) == 2
+    assert "holds a different run" in capsys.readouterr().err
+    assert (out / "report.json").read_bytes() == before
+
+
+def test_a_corrupt_report_is_refused(tmp_path):
+    bad = tmp_path / "report.json"
+    bad.write_text("{not json")
+    with pytest.raises(ReportError, match="not JSON"):
+        load_report(bad)
+    bad.write_text(json.dumps({"schema": "glbench.report/1"}))
+    with pytest.raises(ReportError, match="required"):
+        load_report(bad)
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        (SQUEEZE.format(forces="[60.0, 500.0]", repeats=1), "params.set_force_n: must be in [5, 300], got 500.0"),
+        (SQUEEZE.format(forces="[60.0]", repeats=0), "squeeze-test: repeats: must be an integer in [1, 1000]"),
+        (SQUEEZE.format(forces="[60.0]", repeats=1).replace("kind = ", "colour = 1\nkind = "), "colour: unknown key"),
+        (SQUEEZE.format(forces="[60.0]", repeats=1).replace('"squeeze"', '"juggle"'), "unknown kind 'juggle'"),
+        (SQUEEZE.format(forces="[60.0]", repeats=1) + "speed = 3\n", "params.speed: unknown parameter"),
+        (SQUEEZE.format(forces="[60.0", repeats=1), "not valid TOML"),
+        (
+            'name = "p"\nversion = 1\nkind = "pick-lift"\n[params]\nobjects = ["unicorn"]\n',
+            "params.objects: unknown object 'unicorn'",
+        ),
+    ],
+)
+def test_bad_task_specs_exit_2_naming_the_field(tmp_path, capsys, spec, message):
+    path = tmp_path / "squeeze-test.toml"
+    path.write_text(spec)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("glbench: error: ") and message in err, err
+    assert len(err.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_an_unknown_task_exits_2(tmp_path, capsys):
+    assert main(["run", "no-such-task", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "no-such-task" in err and "no such task or suite" in err and "squeeze-parallel" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_bad_worker_count_exits_2(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["run", "quick", "--workers", "0", "--out", str(tmp_path / "o")])
+    assert exc.value.code == 2
+    assert "--workers: must be an integer >= 1, got 0" in capsys.readouterr().err
+
+
+def test_list_commands(capsys):
+    assert main(["list", "tasks"]) == 0
+    assert "squeeze-parallel" in capsys.readouterr().out
+    assert main(["list", "kinds"]) == 0
+    assert "pick-lift" in capsys.readouterr().out
+    assert main(["list", "objects"]) == 0
+    assert "coin" in capsys.readouterr().out
+
+
+def test_parse_task_names_the_spec_in_errors():
+    with pytest.raises(Exception, match=r"t\.toml: version: missing"):
+        parse_task({"name": "x", "kind": "squeeze"}, "t.toml")
