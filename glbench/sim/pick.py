@@ -59,8 +59,9 @@ position loop's overshoot at 1500 rpm (~0.5 mm of gap) plus the model-to-simulat
 gap error (~1 mm, the pads' collision margins) — a 1 mm stop touched a 44 mm egg at
 speed and locked 25 N into the self-locking screw."""
 FAST_CURRENT_A = 1.0
-"""Current limit of the fast move: 4.5× the free-closing current, so a contact at
-speed cannot drive more than the model's ~50 N a finger."""
+"""Current limit of the fast move: 4.5× the free-closing current (0.22 A), and at most
+43–90 N a finger by the model for θ1 75°–40° (``current_for_force``) should a contact
+come early."""
 SPEED_RPM = 60.0
 """The last millimetre at the paper's 60 rpm: the rotor's kinetic energy, which the
 self-locking screw turns into grip force on impact, is (60/600)² = 1 % of that at
