@@ -277,6 +277,16 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
+    """The options of a suite run (``run`` and ``bench``)."""
+    parser.add_argument("--out", default=default_out, help="output folder (resumed if it holds this run)")
+    parser.add_argument("--workers", type=_positive_int, default=None, help="worker processes (default: all cores)")
+    parser.add_argument("--seed", type=int, default=0, help="the suite seed; each trial's seed derives from it")
+    parser.add_argument(
+        "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"
+    )
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="glbench", description="GL-Robot grasping benchmark")
     parser.add_argument("--version", action="version", version=f"glbench {__version__}")
@@ -311,21 +321,11 @@ def _build_parser() -> argparse.ArgumentParser:
     val.set_defaults(func=_cmd_validate)
     run = sub.add_parser("run", help="run a task or a suite (tasks/, tasks/suites/) and write its report")
     run.add_argument("name", metavar="TASK|SUITE", help="a task or suite name, or a task spec's .toml path")
-    run.add_argument("--out", default="results/run", help="output folder (resumed if it holds this run)")
-    run.add_argument("--workers", type=_positive_int, default=None, help="worker processes (default: all cores)")
-    run.add_argument("--seed", type=int, default=0, help="the suite seed; each trial's seed derives from it")
-    run.add_argument(
-        "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"
-    )
+    _add_run_options(run, "results/run")
     run.set_defaults(func=_cmd_run)
     bench = sub.add_parser("bench", help="run the default suite (what `make bench` calls) and write its report")
     bench.add_argument("--suite", default="quick", help="the suite (default quick)")
-    bench.add_argument("--out", default="results/bench", help="output folder (resumed if it holds this run)")
-    bench.add_argument("--workers", type=_positive_int, default=None, help="worker processes (default: all cores)")
-    bench.add_argument("--seed", type=int, default=0, help="the suite seed")
-    bench.add_argument(
-        "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"
-    )
+    _add_run_options(bench, "results/bench")
     bench.set_defaults(func=_cmd_bench)
     lst = sub.add_parser("list", help="list tasks, suites, task kinds or objects")
     lst.add_argument("what", choices=("tasks", "suites", "kinds", "objects"))

@@ -132,11 +132,13 @@ class PickLift:
         from glbench.objects import object_set
         from glbench.sim.pick import run_pick
 
-        spec = object_set().spec(point["object"])
+        objs = object_set()
+        spec = objs.spec(point["object"])
         expect = next(g.expect_lift for g in spec.grasps if g.name == point["grasp"])
         r = run_pick(
             point["object"],
             point["grasp"],
+            objects=objs,
             arm=params["arm"],
             fidelity=fidelity,
             seed=seed,

@@ -22,6 +22,7 @@ suite lists tasks by name, with an optional repeat count that overrides the task
 
 from __future__ import annotations
 
+import dataclasses
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -182,14 +183,7 @@ def load_suite(name: str, tasks_dir: Path = TASKS_DIR) -> SuiteSpec:
         _check_keys(name, entry, {"task", "repeats"}, {"task"}, prefix=f"tasks[{i}].")
         task = load_task(str(entry["task"]), tasks_dir)
         if "repeats" in entry:
-            task = TaskSpec(
-                task.name,
-                task.version,
-                task.kind,
-                task.params,
-                _repeats(name, entry["repeats"], f"tasks[{i}].repeats"),
-                task.description,
-            )
+            task = dataclasses.replace(task, repeats=_repeats(name, entry["repeats"], f"tasks[{i}].repeats"))
         tasks.append(task)
     names = [t.name for t in tasks]
     if len(set(names)) != len(names):
