@@ -295,6 +295,109 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sensing_dataset(args: argparse.Namespace) -> int:
+    import time
+    from pathlib import Path
+
+    from glbench.bench.dataset import BLOCK, generate, plan_sequences
+    from glbench.objects.family import FAMILY_DEG, HELD_OUT_DEG
+
+    angles = FAMILY_DEG if args.family == "family" else HELD_OUT_DEG
+    objects = [f"cylinder_switch_{a}deg" for a in angles]
+    default_speeds = {"lstm": [60.0], "compensation": [50.0, 60.0, 70.0, 80.0], "test": [55.0, 65.0, 75.0]}
+    speeds = args.speeds_rpm or default_speeds[args.set]
+    per_object = args.per_object or {"lstm": 100, "compensation": 50, "test": 10}[args.set]
+    plan = plan_sequences(objects, speeds, per_object, args.seed)
+    blocks = args.blocks if args.blocks is not None else {"lstm": 400, "compensation": 0, "test": 40}[args.set]
+    if blocks:
+        plan += plan_sequences([BLOCK], speeds, max(1, blocks // len(speeds)), args.seed + 1)
+    print(f"{len(plan)} sequences: {len(objects)} cylinders ({args.family}) x {speeds} rpm x {per_object}", end="")
+    print(f", {blocks} blocks")
+    start = time.perf_counter()
+    meta = {
+        "set": args.set, "family": args.family, "speeds_rpm": speeds, "per_object": per_object,
+        "blocks": blocks, "seed": args.seed,
+    }  # fmt: skip
+    data = generate(plan, workers=args.workers, meta=meta, log=lambda m: print(m, flush=True))
+    wall = time.perf_counter() - start
+    out = Path(args.out)
+    data.save(out)
+    ticks = int(data.arrays["offsets"][-1])
+    missed = sum(1 for s in data.sequences if s["object"] != BLOCK and s["true_switch_theta1_rad"] is None)
+    print(f"wrote {out}: {len(data)} sequences, {ticks} ticks, {missed} without a switch, sha256 {data.digest()}")
+    print(f"generation wall time {wall:.1f} s ({wall / max(len(data), 1):.2f} s a sequence, {args.workers} worker(s))")
+    return 0
+
+
+def _cmd_sensing_train(args: argparse.Namespace) -> int:
+    import json
+    import time
+    from pathlib import Path
+
+    import numpy
+    import torch
+
+    from glbench.sensing.data import load_dataset
+    from glbench.sensing.lstm import FEATURES, PAPER_INPUTS
+    from glbench.sensing.ms_lstm import MSLSTMModel, save_model
+    from glbench.sensing.train import TrainConfig, train
+
+    inputs = PAPER_INPUTS if args.inputs == "paper" else FEATURES
+    config = TrainConfig(
+        hidden=args.hidden,
+        epochs=args.epochs,
+        batch=args.batch,
+        lr=args.lr,
+        seed=args.seed,
+        inputs=inputs,
+        share_compensation=args.share_compensation,
+    )
+    lstm_set = load_dataset(Path(args.lstm_set))
+    compensation_set = load_dataset(Path(args.compensation_set))
+    start = time.perf_counter()
+    result = train(lstm_set, compensation_set, config, log=print)
+    wall = time.perf_counter() - start
+    meta = {
+        "glbench": __version__,
+        "torch": str(torch.__version__),
+        "numpy": numpy.__version__,
+        "config": {
+            "hidden": config.hidden,
+            "epochs": config.epochs,
+            "batch": config.batch,
+            "lr": config.lr,
+            "inputs": list(config.inputs),
+            "balance": config.balance,
+            "share_compensation": config.share_compensation,
+        },
+        "seed": config.seed,
+        "lstm_set_sha256": lstm_set.digest(),
+        "lstm_set_sequences": len(lstm_set),
+        "compensation_set_sha256": compensation_set.digest(),
+        "compensation_set_sequences": len(compensation_set),
+        "metrics": result.metrics,
+    }
+    out = Path(args.out)
+    save_model(out, MSLSTMModel(result.model, result.compensation, meta))
+    print(json.dumps({k: v for k, v in result.metrics.items() if k != "loss"}, indent=2))
+    print(f"wrote {out}; training wall time {wall:.1f} s")
+    return 0
+
+
+def _cmd_sensing_evaluate(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    from glbench.sensing.data import load_dataset
+    from glbench.sensing.ms_lstm import DEFAULT_MODEL_PATH, load_model
+    from glbench.sensing.train import evaluate_switches
+
+    model = load_model(Path(args.model) if args.model else DEFAULT_MODEL_PATH)
+    data = load_dataset(Path(args.dataset))
+    print(json.dumps(evaluate_switches(model.lstm, data, model.compensation), indent=2))
+    return 0
+
+
 def _cmd_list(args: argparse.Namespace) -> int:
     from glbench.bench.kinds import KINDS
     from glbench.bench.spec import load_task, suite_names, task_names
@@ -408,6 +511,43 @@ def _build_parser() -> argparse.ArgumentParser:
     cal = sub.add_parser("calibrate", help="recalibrate the current-linear estimator of every gripper (a minute)")
     cal.add_argument("--check", action="store_true", help="only compare with the shipped file; exit 1 if stale")
     cal.set_defaults(func=_cmd_calibrate)
+    sensing = sub.add_parser("sensing", help="the MS-LSTM estimator: generate its dataset, train it")
+    ssub = sensing.add_subparsers(dest="sensing_command", required=True)
+    ds = ssub.add_parser("dataset", help="generate a sensing dataset in the simulator (.npz)")
+    ds.add_argument("--set", choices=("lstm", "compensation", "test"), default="lstm", help="which set (default lstm)")
+    ds.add_argument("--family", choices=("family", "held_out"), default="family", help="the cylinders (default family)")
+    ds.add_argument("--speeds-rpm", type=float, nargs="+", default=None, help="speeds (default: the set's)")
+    ds.add_argument("--per-object", type=int, default=None, help="grasps per object and speed (default: the set's)")
+    ds.add_argument("--blocks", type=int, default=None, help="parallel pinches (default: lstm 400, test 40, else 0)")
+    ds.add_argument("--seed", type=int, default=0, help="seed of the randomisation (default 0)")
+    ds.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    ds.add_argument("--out", required=True, help="output .npz path")
+    ds.set_defaults(func=_cmd_sensing_dataset)
+    tr = ssub.add_parser("train", help="train the MS-LSTM's LSTM and fit its compensation; write the model file")
+    tr.add_argument("--lstm-set", required=True, help="the LSTM set (.npz from `glbench sensing dataset`)")
+    tr.add_argument("--compensation-set", required=True, help="the compensation set (.npz)")
+    tr.add_argument("--out", default="assets/sensing/ms_lstm.pt", help="the model file (default: the shipped one)")
+    tr.add_argument("--hidden", type=int, default=16, help="LSTM units (default 16)")
+    tr.add_argument("--epochs", type=int, default=12, help="passes over the LSTM set (default 12)")
+    tr.add_argument("--batch", type=int, default=32, help="sequences per step (default 32)")
+    tr.add_argument("--lr", type=float, default=1e-2, help="Adam's learning rate (default 0.01)")
+    tr.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    tr.add_argument(
+        "--inputs",
+        choices=("paper", "with-speed"),
+        default="paper",
+        help="the LSTM's features: the paper's current and its derivative (default), or those and the motor speed",
+    )
+    tr.set_defaults(func=_cmd_sensing_train)
+    tr.add_argument(
+        "--share-compensation",
+        action="store_true",
+        help="train the LSTM also on half the compensation set (its speeds); fit the compensation on the other half",
+    )
+    ev = ssub.add_parser("evaluate", help="the switch angle errors of a model on a dataset, by speed and overall")
+    ev.add_argument("dataset", help="a dataset (.npz from `glbench sensing dataset`)")
+    ev.add_argument("--model", default=None, help="the model file (default: the shipped one)")
+    ev.set_defaults(func=_cmd_sensing_evaluate)
     lst = sub.add_parser("list", help="list tasks, suites, task kinds, objects, grippers, estimators or entries")
     lst.add_argument("what", choices=("tasks", "suites", "kinds", "objects", "grippers", "estimators", "entries"))
     lst.set_defaults(func=_cmd_list)

@@ -84,7 +84,7 @@ def test_size_range_skips_what_does_not_fit_the_stroke():
         ("pullout", {"grasp": "parallel", "direction": ["up"], "theta1_deg": [50.0], "set_force_n": [5.0]}, "directi"),
         (
             "pullout",
-            {"grasp": "enveloping", "direction": ["radial"], "theta1_deg": [41.0], "set_force_n": [50.0]},
+            {"grasp": "enveloping", "direction": ["radial"], "theta1_deg": [41.5], "set_force_n": [50.0]},
             "params.theta1_deg: must be angles of the graded cylinders",
         ),
         ("pullout", {"grasp": "parallel", "direction": ["radial"], "theta1_deg": [5.0]}, "params.set_force_n: missing"),

@@ -2,7 +2,8 @@
 (e.g. ``gl-robot/model/current-limit``), from three registries.
 
 Grippers: GL-Robot; a Robotiq-2F-85-like four-bar gripper; the Franka Hand as a
-parallel jaw. Estimators: ``model`` (GL-Robot's statics at the set-up's pose),
+parallel jaw. Estimators: ``ms-lstm`` (the paper's sensorless estimator, GL-Robot's
+headline entry), ``ms`` (its statistics alone), ``model`` (GL-Robot's statics at the set-up's pose),
 ``current-linear`` (force ∝ current, calibrated once per gripper) and ``oracle`` (the
 force sensor's own reading — the upper bound, joined only here in ``bench``, never in
 ``sensing``). Controllers: ``current-limit`` and ``force-feedback``
@@ -118,15 +119,17 @@ ESTIMATORS: dict[str, str] = {
     "current-linear": "grip force proportional to motor current, calibrated once per gripper at one gap",
     "model": "GL-Robot's statics (Eq. 34, parallel mode) at the contact pose the set-up states; GL-Robot only",
     "ms": "GL-Robot's statistical mode-switch detector: a surge of the filtered current, theta1 from the encoder",
+    "ms-lstm": "the paper's estimator: MS statistics, an LSTM's mode labels, compensated theta1, Eq. 34; GL-Robot only",
     "oracle": "the force sensor's own reading (ground truth): the upper bound; force-feedback only",
 }
 """The estimators, sorted by name."""
 
-MODE_ESTIMATORS: frozenset[str] = frozenset({"ms"})
+MODE_ESTIMATORS: frozenset[str] = frozenset({"ms", "ms-lstm"})
 """Estimators that report the grasp mode and θ1 at its switch; they run the
-``mode-switch`` kind (the MS-LSTM estimator joins here)."""
+``mode-switch`` kind."""
 
 DEFAULT_ENTRIES = (
+    "gl-robot/ms-lstm/force-feedback",
     "gl-robot/model/current-limit",
     "gl-robot/current-linear/current-limit",
     "gl-robot/current-linear/force-feedback",
@@ -176,7 +179,7 @@ def parse_entry(name: str, field: str = "entry") -> Entry:
     ):
         if part not in known:
             raise ParameterError(field, f"unknown {what} {part!r} in {name!r} (known: {', '.join(known)})")
-    if estimator in ("model", "ms") and gripper != "gl-robot":
+    if estimator in ("model", "ms", "ms-lstm") and gripper != "gl-robot":
         raise ParameterError(field, f"{name!r}: the {estimator!r} estimator is GL-Robot's statics; gl-robot only")
     if estimator == "oracle" and controller != "force-feedback":
         raise ParameterError(field, f"{name!r}: the oracle only measures; pair it with force-feedback")
@@ -209,11 +212,14 @@ def make_estimator(entry: Entry, setup: GraspSetup, truth_force_n: Callable[[], 
     from glbench.bench.calibration import load_calibration
     from glbench.sensing import CurrentLinear, GLRobotModel
     from glbench.sensing.ms import MSEstimator
+    from glbench.sensing.ms_lstm import MSLSTMEstimator
 
     if entry.estimator == "model":
         return GLRobotModel(setup)
     if entry.estimator == "ms":
         return MSEstimator(setup)
+    if entry.estimator == "ms-lstm":
+        return MSLSTMEstimator(setup)
     if entry.estimator == "current-linear":
         return CurrentLinear(load_calibration(entry.gripper))
     return Oracle(truth_force_n)

@@ -134,13 +134,15 @@ class GLPinch:
     rotation: np.ndarray
 
 
-def gl_pinch(world: World, fidelity: str, theta1_rad: float) -> GLPinch:
-    """Put GL-Robot in ``world`` for a parallel pinch at ``theta1_rad`` (see :class:`GLPinch`)."""
+def gl_pinch(world: World, fidelity: str, theta1_rad: float, open_deg: float = 1.5) -> GLPinch:
+    """Put GL-Robot in ``world`` for a parallel pinch at ``theta1_rad``, starting
+    ``open_deg`` of θ1 open (see :class:`GLPinch`).
+    """
     from glbench.mechanism import DEFAULT_PARAMS as P
     from glbench.sim.agreement import SIDEWAYS, robot_class
     from glbench.sim.fixtures import pad_point_hand
 
-    start = theta1_rad - math.radians(1.5)
+    start = theta1_rad - math.radians(open_deg)
     robot = robot_class(fidelity)(
         world, P, T_flange_to_world=SIDEWAYS, theta=(start, P.alpha_parallel_rad - start, 0.0)
     )
@@ -151,23 +153,44 @@ def gl_pinch(world: World, fidelity: str, theta1_rad: float) -> GLPinch:
     return GLPinch(robot, start, 2.0 * float(mid[0]), centre, rot)
 
 
-def gl_block_bench(theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> PullBench:
-    """GL-Robot pinching a block between its distal midpoints at θ1 (parallel grasp)."""
+def gl_block_bench(
+    theta1_deg: float, speed_rpm: float, fidelity: str, seed: int, *, open_deg: float = 1.5, friction_scale: float = 1.0
+) -> PullBench:
+    """GL-Robot pinching a block between its distal midpoints at θ1 (parallel grasp),
+    from ``open_deg`` of θ1 open; the block's friction scaled by ``friction_scale``.
+    """
     from glbench.sim.agreement import SIDEWAYS
     from glbench.sim.rig import GripperRig
 
     world = World(_settings(fidelity), seed=seed, table=False)  # type: ignore[arg-type]
-    pinch = gl_pinch(world, fidelity, math.radians(theta1_deg))
+    pinch = gl_pinch(world, fidelity, math.radians(theta1_deg), open_deg)
     gap = pinch.gap_m
     obj = _box(world, (gap, BLOCK_DEPTH_M, BLOCK_HEIGHT_M), pinch.centre_world_m, SIDEWAYS[1])
+    if friction_scale != 1.0:
+        pb.changeDynamics(obj, -1, lateralFriction=BLOCK_FRICTION * friction_scale, physicsClientId=world.client)
     return _gl_bench(world, pinch.robot, obj, gap, pinch.start_theta1_rad, speed_rpm, seed, GripperRig)
 
 
-def gl_cylinder_bench(cylinder: str, speed_rpm: float, fidelity: str, seed: int) -> PullBench:
+def gl_cylinder_bench(
+    cylinder: str,
+    speed_rpm: float,
+    fidelity: str,
+    seed: int,
+    *,
+    start_before_deg: float = START_BEFORE_SWITCH_DEG,
+    radial_offset_m: float = 0.0,
+    friction_scale: float = 1.0,
+    mass_scale: float = 1.0,
+) -> PullBench:
     """GL-Robot closing on a graded cylinder of the object set (its
     radius, length, mass and friction; a primitive cylinder), axis along the joint axes
     at the family's height (:data:`glbench.objects.family.CENTER_HEIGHT_M`): an
     enveloping grasp.
+
+    The keywords perturb the set-up (the sensing dataset's domain randomisation): the
+    fingers start ``start_before_deg`` of θ1 before the model's switch angle; the
+    cylinder sits ``radial_offset_m`` further out along the fingers; its friction and
+    mass are scaled.
     """
     from glbench.description.gl_robot import BODY
     from glbench.errors import ParameterError
@@ -185,16 +208,17 @@ def gl_cylinder_bench(cylinder: str, speed_rpm: float, fidelity: str, seed: int)
         raise ParameterError("cylinder", f"{cylinder!r} is not a graded cylinder of the mode-switch family")
     # parallel mode until 3° before the switch (closing from fully open at 60 rpm would
     # take 10 s of nut travel to reach a 40° switch)
-    t0 = max(P.theta1_min_rad, spec.mode_switch.theta1_rad - math.radians(START_BEFORE_SWITCH_DEG))
+    t0 = max(P.theta1_min_rad, spec.mode_switch.theta1_rad - math.radians(start_before_deg))
     robot = robot_class(fidelity)(world, P, T_flange_to_world=SIDEWAYS, theta=(t0, P.alpha_parallel_rad - t0, 0.0))
     pos, orn = SIDEWAYS
     rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
-    centre = np.array(pos) + rot @ np.array([0.0, 0.0, BODY.palm_height_m + CENTER_HEIGHT_M])
+    centre = np.array(pos) + rot @ np.array([0.0, 0.0, BODY.palm_height_m + CENTER_HEIGHT_M + radial_offset_m])
     # a primitive's axis is its local z: turned onto the hand's y (the joint axes)
     axis_orn = pb.multiplyTransforms((0, 0, 0), orn, (0, 0, 0), pb.getQuaternionFromEuler([math.pi / 2, 0, 0]))[1]
     shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=radius, height=length, physicsClientId=c)
-    obj = pb.createMultiBody(spec.mass_kg + HOOK_KG, shape, -1, list(centre), list(axis_orn), physicsClientId=c)
-    pb.changeDynamics(obj, -1, lateralFriction=spec.friction, physicsClientId=c)
+    mass = spec.mass_kg * mass_scale + HOOK_KG
+    obj = pb.createMultiBody(mass, shape, -1, list(centre), list(axis_orn), physicsClientId=c)
+    pb.changeDynamics(obj, -1, lateralFriction=spec.friction * friction_scale, physicsClientId=c)
     return _gl_bench(world, robot, int(obj), 2.0 * radius, t0, speed_rpm, seed, GripperRig)
 
 

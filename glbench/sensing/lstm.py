@@ -21,31 +21,40 @@ from torch import nn
 __all__ = ["LSTMStreamer", "ModeLSTM"]
 
 
+PAPER_INPUTS = ("current_a", "derivative_a_s")
+"""The paper's inputs: the filtered current [A] and its first derivative [A/s]."""
+FEATURES = (*PAPER_INPUTS, "speed_rad_s")
+"""Every feature the estimator computes; ``speed_rad_s`` is the motor speed from the
+delayed encoder (:mod:`glbench.sensing.features`)."""
+
+
 class ModeLSTM(nn.Module):
     """A one-layer LSTM and a linear read-out.
 
     Args:
         hidden: hidden units.
+        inputs: the features it reads, a prefix of :data:`FEATURES` (default the paper's two).
     """
 
-    INPUTS = 2
-    """Filtered current [A] and its first derivative [A/s]."""
-
-    def __init__(self, hidden: int = 16) -> None:
+    def __init__(self, hidden: int = 16, inputs: tuple[str, ...] = PAPER_INPUTS) -> None:
         super().__init__()
+        if tuple(inputs) != FEATURES[: len(inputs)] or len(inputs) < 2:
+            raise ValueError(f"inputs must be {PAPER_INPUTS} or {FEATURES}, got {inputs!r}")
         self.hidden = hidden
-        self.lstm = nn.LSTM(self.INPUTS, hidden, batch_first=True)
+        self.inputs = tuple(inputs)
+        n = len(self.inputs)
+        self.lstm = nn.LSTM(n, hidden, batch_first=True)
         self.head = nn.Linear(hidden, 1)
         self.input_mean: torch.Tensor
         self.input_std: torch.Tensor
-        self.register_buffer("input_mean", torch.zeros(self.INPUTS))
-        self.register_buffer("input_std", torch.ones(self.INPUTS))
+        self.register_buffer("input_mean", torch.zeros(n))
+        self.register_buffer("input_std", torch.ones(n))
 
     def _scale(self, x: torch.Tensor) -> torch.Tensor:
         return (x - self.input_mean) / self.input_std
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """Logits [batch, time] for inputs [batch, time, 2]."""
+        """Logits [batch, time] for inputs [batch, time, features]."""
         out, _ = self.lstm(self._scale(x))
         return self.head(out).squeeze(-1)
 
@@ -56,7 +65,7 @@ class ModeLSTM(nn.Module):
     def step(
         self, x: torch.Tensor, state: tuple[torch.Tensor, torch.Tensor] | None
     ) -> tuple[torch.Tensor, tuple[torch.Tensor, torch.Tensor]]:
-        """One tick: the logit [batch] for inputs [batch, 2], and the new state."""
+        """One tick: the logit [batch] for inputs [batch, features], and the new state."""
         out, new_state = self.lstm(self._scale(x).unsqueeze(1), state)
         return self.head(out[:, 0]).squeeze(-1), new_state
 
@@ -86,9 +95,11 @@ class LSTMStreamer:
         self.h = np.zeros(self.hidden)
         self.c = np.zeros(self.hidden)
 
-    def step(self, current_a: float, derivative_a_s: float) -> float:
-        """One tick's logit (PyTorch's gate order: input, forget, cell, output)."""
-        x = (np.array([current_a, derivative_a_s]) - self.mean) / self.std
+    def step(self, *features: float) -> float:
+        """One tick's logit from the model's features in order (PyTorch's gate order:
+        input, forget, cell, output).
+        """
+        x = (np.array(features) - self.mean) / self.std
         z = self.w_ih @ x + self.w_hh @ self.h + self.bias
         n = self.hidden
         i, f, g, o = _sigmoid(z[:n]), _sigmoid(z[n : 2 * n]), np.tanh(z[2 * n : 3 * n]), _sigmoid(z[3 * n :])

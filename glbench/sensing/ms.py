@@ -31,7 +31,7 @@ from glbench.sensing.base import Estimate, GraspSetup
 from glbench.sensing.filters import CurrentPipeline
 from glbench.sensing.model import ForceLine, model_current_for_force, theta1_for_gap
 
-__all__ = ["MSEstimator", "ParallelPath"]
+__all__ = ["CurrentStatistics", "MSEstimator", "ParallelPath"]
 
 
 class ParallelPath:
@@ -58,6 +58,62 @@ class ParallelPath:
         return float(np.interp(s, self._nut, self._theta1))
 
 
+class CurrentStatistics:
+    """The filtered current's running mean and standard deviation (Welford) at constant
+    speed, over :data:`WINDOW_S` from :data:`WARMUP_S` after the first sample (then
+    frozen), and the surge: the first sample above mean + max(K·σ, :data:`MIN_RISE_A`).
+    """
+
+    WARMUP_S = 0.05
+    """Statistics start 50 ms in: the filter windows (12.5 ms) are full and the motor has
+    reached its speed (the velocity loop settles in ~10 ms)."""
+    K_SIGMA = 6.0
+    """A rise of six standard deviations: once in ~10⁹ samples for Gaussian noise."""
+    MIN_RISE_A = 0.05
+    """…and at least 50 mA (five current-sensor counts) above the mean, so that a very
+    quiet stretch does not trip it."""
+    MIN_SAMPLES = 40
+    """Samples of statistics before a surge may be declared (20 ms at 0.5 ms)."""
+    WINDOW_S = 0.3
+    """The statistics describe the free closing's first 300 ms and then stay: a load that
+    builds slowly (the elastic ring) would otherwise be absorbed into a running mean
+    and never surge out of it. The benches start ≥ 1.5° of θ1 (≥ 0.8 s at 60 rpm)
+    before the contact."""
+
+    def __init__(self) -> None:
+        self._n = 0
+        self._mean = 0.0
+        self._m2 = 0.0
+        self._t0: float | None = None
+        self.surged = False
+
+    @property
+    def mean_a(self) -> float:
+        """The mean current of the statistics [A]."""
+        return self._mean
+
+    @property
+    def sigma_a(self) -> float:
+        """The standard deviation of the statistics [A]."""
+        return math.sqrt(self._m2 / (self._n - 1)) if self._n > 1 else 0.0
+
+    def update(self, t: float, current_a: float) -> bool:
+        """One filtered sample; True from the surge on."""
+        if self._t0 is None:
+            self._t0 = t
+        if self.surged or t - self._t0 < self.WARMUP_S:
+            return self.surged
+        threshold = self._mean + max(self.K_SIGMA * self.sigma_a, self.MIN_RISE_A)
+        if self._n >= self.MIN_SAMPLES and current_a > threshold:
+            self.surged = True
+        elif t - self._t0 < self.WARMUP_S + self.WINDOW_S:
+            self._n += 1
+            delta = current_a - self._mean
+            self._mean += delta / self._n
+            self._m2 += delta * (current_a - self._mean)
+        return self.surged
+
+
 class MSEstimator:
     """The ``ms`` estimator for GL-Robot.
 
@@ -68,16 +124,6 @@ class MSEstimator:
     """
 
     name = "ms"
-    WARMUP_S = 0.05
-    """Statistics start 50 ms in: the filter windows (12.5 ms) are full and the motor has
-    reached its speed (the velocity loop settles in ~10 ms)."""
-    K_SIGMA = 6.0
-    """A rise of six standard deviations: once in ~10⁹ samples for Gaussian noise."""
-    MIN_RISE_A = 0.05
-    """…and at least 50 mA (five current-sensor counts) above the mean, so that a very
-    quiet stretch does not trip it."""
-    MIN_SAMPLES = 40
-    """Samples of statistics before a switch may be declared (20 ms at 0.5 ms)."""
 
     def __init__(
         self, setup: GraspSetup, params: GLRobotParams = DEFAULT_PARAMS, motor: MotorParams = DEFAULT_MOTOR
@@ -88,28 +134,16 @@ class MSEstimator:
         start = setup.start_theta1_rad if setup.start_theta1_rad is not None else self._setup_theta1
         self.path = ParallelPath(params, start)
         self.pipeline = CurrentPipeline()
-        self._n = 0
-        self._mean = 0.0
-        self._m2 = 0.0
+        self.statistics = CurrentStatistics()
         self.switch_theta1_rad: float | None = None
         self._line: ForceLine | None = None
-
-    def _statistics_sigma(self) -> float:
-        return math.sqrt(self._m2 / (self._n - 1)) if self._n > 1 else 0.0
 
     def update(self, reading: DriverReading) -> Estimate:
         """Filter, test for the switch, estimate."""
         f = self.pipeline.update(reading)
         theta1 = self.path.theta1(f.encoder_rad)
-        if self.switch_theta1_rad is None and f.t >= self.WARMUP_S:
-            threshold = self._mean + max(self.K_SIGMA * self._statistics_sigma(), self.MIN_RISE_A)
-            if self._n >= self.MIN_SAMPLES and f.current_a > threshold:
-                self.switch_theta1_rad = theta1
-            else:
-                self._n += 1
-                delta = f.current_a - self._mean
-                self._mean += delta / self._n
-                self._m2 += delta * (f.current_a - self._mean)
+        if self.switch_theta1_rad is None and self.statistics.update(f.t, f.current_a):
+            self.switch_theta1_rad = theta1
         if self.switch_theta1_rad is None:
             return Estimate(reading.t, 0.0, mode="parallel", theta1_rad=theta1)  # no load yet
         if self._line is None:  # once, at the switch's θ1

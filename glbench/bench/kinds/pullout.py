@@ -94,16 +94,18 @@ def pull_common(task: str, params: dict[str, Any]) -> dict[str, Any]:
 
 
 def family_angles(task: str, key: str, value: Any) -> list[float]:
-    """``value`` as angles of the graded cylinder family."""
-    from glbench.objects.family import FAMILY_DEG
+    """``value`` as angles of the graded cylinders: the family (30°–60°, even) or the
+    held-out ones (the odd angles between).
+    """
+    from glbench.objects.family import FAMILY_DEG, HELD_OUT_DEG
 
     angles = numbers(task, key, value, 30.0, 60.0)
     for a in angles:
-        if a not in FAMILY_DEG:
+        if a not in FAMILY_DEG and a not in HELD_OUT_DEG:
             raise err(
                 task,
                 key,
-                f"must be angles of the graded cylinders ({FAMILY_DEG[0]}-{FAMILY_DEG[-1]} deg, step 2), got {a:g}",
+                f"must be angles of the graded cylinders (30-60 deg, whole degrees), got {a:g}",
             )
     return angles
 

@@ -1,0 +1,89 @@
+"""The MS-LSTM's inputs per tick, in the streaming and the batch form: the pipeline's
+filtered current (:class:`~glbench.sensing.filters.CurrentPipeline`), its first
+derivative — the difference to the previous filtered sample over the time between the
+two readings (0 at the first) — and the motor speed from the delayed encoder, its
+change over the last :data:`SPEED_WINDOW` samples over their time (0 at the first).
+The encoder comes out delayed to match.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from glbench.driver.types import DriverReading
+from glbench.sensing.filters import CurrentPipeline, FilteredReading
+
+__all__ = ["SPEED_WINDOW", "FeatureStream", "Features", "batch_features"]
+
+SPEED_WINDOW = 10
+"""5 ms at the 0.5 ms tick: 31 encoder counts (4096 a turn) at 60 rpm."""
+
+
+@dataclass(frozen=True)
+class Features:
+    """One tick's features.
+
+    Attributes:
+        filtered: the pipeline's output (delayed time, filtered current, delayed encoder).
+        derivative_a_s: the filtered current's first derivative [A/s].
+        speed_rad_s: the motor speed from the delayed encoder [rad/s].
+    """
+
+    filtered: FilteredReading
+    derivative_a_s: float
+    speed_rad_s: float
+
+    def vector(self, names: tuple[str, ...]) -> tuple[float, ...]:
+        """The named features (``current_a``, ``derivative_a_s``, ``speed_rad_s``) in order."""
+        values = {"current_a": self.filtered.current_a, "derivative_a_s": self.derivative_a_s}
+        values["speed_rad_s"] = self.speed_rad_s
+        return tuple(values[n] for n in names)
+
+
+class FeatureStream:
+    """The features one reading at a time."""
+
+    def __init__(self) -> None:
+        self.pipeline = CurrentPipeline()
+        self._last: tuple[float, float] | None = None  # (raw t, filtered current)
+        self._encoder: deque[tuple[float, float]] = deque(maxlen=SPEED_WINDOW + 1)  # (raw t, delayed encoder)
+
+    def update(self, reading: DriverReading) -> Features:
+        """Take one reading."""
+        f = self.pipeline.update(reading)
+        d = 0.0
+        if self._last is not None and reading.t > self._last[0]:
+            d = (f.current_a - self._last[1]) / (reading.t - self._last[0])
+        self._last = (reading.t, f.current_a)
+        self._encoder.append((reading.t, f.encoder_rad))
+        (ta, ea), (tb, eb) = self._encoder[0], self._encoder[-1]
+        speed = (eb - ea) / (tb - ta) if tb > ta else 0.0
+        return Features(f, d, speed)
+
+
+def batch_features(
+    t: NDArray[np.float64], current_a: NDArray[np.float64], encoder_rad: NDArray[np.float64]
+) -> dict[str, NDArray[np.float64]]:
+    """The features of a whole sequence of readings (what a fresh :class:`FeatureStream`
+    gives, float for float): ``current_a``, ``derivative_a_s``, ``speed_rad_s``,
+    ``encoder_rad`` (delayed), ``t`` (delayed).
+    """
+    rows = zip(t, current_a, encoder_rad, strict=True)
+    readings = [DriverReading(float(a), float(b), float(c), 0.0) for a, b, c in rows]
+    out = CurrentPipeline().batch(readings)
+    c = out["current_a"]
+    d = np.zeros_like(c)
+    if len(c) > 1:
+        dt = np.diff(np.asarray(t, dtype=float))
+        step = np.diff(c)
+        d[1:] = np.where(dt > 0.0, step / np.where(dt > 0.0, dt, 1.0), 0.0)
+    raw_t = np.asarray(t, dtype=float)
+    enc = out["encoder_rad"]
+    back = np.maximum(np.arange(len(c)) - SPEED_WINDOW, 0)
+    span = raw_t - raw_t[back] if len(c) else raw_t
+    speed = np.where(span > 0.0, (enc - enc[back]) / np.where(span > 0.0, span, 1.0), 0.0)
+    return {"t": out["t"], "current_a": c, "derivative_a_s": d, "speed_rad_s": speed, "encoder_rad": enc}

@@ -1,0 +1,350 @@
+"""``ms-lstm``: the paper's sensorless estimator (section III, Figs. 5–9) — the current
+filtered (median, mean, delay array), its statistics (MS), the LSTM's per-tick mode
+label, the compensated critical θ1, and the contact forces from the mechanism model.
+
+Per tick:
+
+1. the features (:class:`~glbench.sensing.features.FeatureStream`);
+2. the MS statistics of the filtered current: the surge marks the first contact; θ1 at
+   the surge (from the homed encoder on the parallel path) is where a parallel grasp
+   met the object;
+3. the streaming LSTM (:class:`~glbench.sensing.switch.SwitchDetector`): the first tick
+   it labels enveloping is the switch; the critical θ1 there is compensated for speed
+   and size (Fig. 8) and held from then on.
+
+The force (one finger's summed normal force on the object):
+
+* no surge, no switch: 0 (nothing touched);
+* surge, parallel: Eq. 34 in parallel mode at the present θ1 from the encoder with τa
+  from the current (:class:`~glbench.sensing.model.ForceLine`, as ``model`` and ``ms``
+  at a fixed θ1; the pads of a compliant object keep closing after the contact);
+* enveloping: θ1 fixed at the compensated switch angle, θ2 on the rocker plate's stop
+  and θ3 from the actuator position (the crank angle from the encoder through the
+  lead screw and slider-crank, then the actuation loop closed with θ1, θ2 locked:
+  :func:`~glbench.mechanism.kinematics.theta3_from_actuator`), and the proximal contact
+  force of Eq. 34 with the intermediate and distal phalanges out of contact (the
+  paper's row-and-column deletion) and τa from the current — the proximal contact
+  arm k1 where a cylinder of the set-up's width, on the centreline, touches the
+  proximal phalanx at the switch angle. In the simulator the wrap that follows a
+  switch is a proximal-only grasp up to ~1.5 A (measured on the 30°–50° cylinders:
+  θ3 reaches 11–14° and the distal does not touch); a distal contact is not modelled.
+
+The force is affine in the current at each crank angle; at the switch the estimator
+tabulates the two coefficients over the crank's remaining travel, so that a tick costs
+two interpolations.
+
+The model file (:func:`load_model`) holds the LSTM's state dict, the compensation and
+metadata; it is read with ``torch.load(weights_only=True)`` and every field is checked.
+"""
+
+from __future__ import annotations
+
+import functools
+import io
+import math
+import pathlib
+import pickle
+import zipfile
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import torch
+
+from glbench.driver.motor import DEFAULT_MOTOR, MotorParams
+from glbench.driver.types import DriverReading
+from glbench.errors import GLBenchError, ParameterError
+from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
+from glbench.mechanism.drive import actuator_torque
+from glbench.mechanism.kinematics import nut_position, parallel_nut_position, theta3_from_actuator
+from glbench.mechanism.statics import Stop, constrained_contact_forces
+from glbench.mechanism.workspace import crank_travel, pad_faces
+from glbench.sensing.base import Estimate, GraspSetup
+from glbench.sensing.features import FeatureStream
+from glbench.sensing.lstm import FEATURES, PAPER_INPUTS, ModeLSTM
+from glbench.sensing.model import ForceLine, model_current_for_force, theta1_for_gap
+from glbench.sensing.ms import CurrentStatistics, ParallelPath
+from glbench.sensing.switch import Compensation, SwitchDetector
+
+__all__ = [
+    "DEFAULT_MODEL_PATH",
+    "MODEL_FORMAT",
+    "EnvelopingForce",
+    "MSLSTMEstimator",
+    "MSLSTMModel",
+    "load_model",
+    "save_model",
+]
+
+MODEL_FORMAT = 1
+MODEL_KIND = "glbench-ms-lstm"
+LINE_STEP_RAD = math.radians(0.1)
+"""The parallel force line is recomputed when θ1 has moved 0.1° (about 0.3 % of the
+force per amp at 40°–80°): the pads of a squeezed compliant object keep closing."""
+MIN_ARM_FRACTION = 0.1
+"""A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
+Eq. 34 singular, the paper's k1·k2·k3 ≠ 0)."""
+DEFAULT_MODEL_PATH = pathlib.Path(__file__).resolve().parents[2] / "assets" / "sensing" / "ms_lstm.pt"
+"""The trained model shipped with glbench (``glbench sensing train`` writes it)."""
+
+
+@dataclass
+class MSLSTMModel:
+    """A trained MS-LSTM: the LSTM, the compensation and how they were made."""
+
+    lstm: ModeLSTM
+    compensation: Compensation
+    meta: dict[str, Any] = field(default_factory=dict)
+
+
+def save_model(path: pathlib.Path, model: MSLSTMModel) -> None:
+    """Write ``model`` to ``path`` (a torch file of plain data: tensors, numbers, strings)."""
+    payload = {
+        "kind": MODEL_KIND,
+        "format": MODEL_FORMAT,
+        "hidden": model.lstm.hidden,
+        "inputs": list(model.lstm.inputs),
+        "state_dict": {k: v.detach().clone() for k, v in model.lstm.state_dict().items()},
+        "compensation": model.compensation.to_dict(),
+        "meta": model.meta,
+    }
+    buffer = io.BytesIO()  # saved in memory: the archive's inner name does not follow the path
+    torch.save(payload, buffer)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_bytes(buffer.getvalue())
+    tmp.replace(path)
+
+
+def _reason(exc: BaseException) -> str:
+    """The telling line of a load error (torch's weights-only refusal names the global)."""
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    told = next((ln for ln in lines if "WeightsUnpickler error" in ln), lines[0] if lines else "")
+    return f"{type(exc).__name__}: {told[:200]}"
+
+
+def _bad(path: pathlib.Path, why: str) -> ParameterError:
+    return ParameterError("model", f"{path}: {why}")
+
+
+def load_model(path: pathlib.Path | str = DEFAULT_MODEL_PATH) -> MSLSTMModel:
+    """Read a model file written by :func:`save_model`.
+
+    Raises:
+        ParameterError: naming the file and what is wrong: missing, not a torch file,
+            holding objects other than plain data, another kind or format, a state dict
+            that does not fit the LSTM, or a malformed compensation.
+    """
+    p = pathlib.Path(path)
+    try:
+        stat = p.stat()
+    except OSError as exc:
+        raise _bad(p, "no model file there (train one: `glbench sensing train`)") from exc
+    return _load_cached(str(p), stat.st_size, stat.st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=8)
+def _load_cached(path_str: str, size: int, mtime_ns: int) -> MSLSTMModel:
+    p = pathlib.Path(path_str)
+    try:
+        payload = torch.load(p, weights_only=True, map_location="cpu")
+    except (pickle.UnpicklingError, RuntimeError, EOFError, zipfile.BadZipFile, ValueError, OSError) as exc:
+        raise _bad(p, f"not a readable glbench model file ({_reason(exc)})") from exc
+    if not isinstance(payload, dict):
+        raise _bad(p, f"holds a {type(payload).__name__}, not a model record")
+    if payload.get("kind") != MODEL_KIND:
+        raise _bad(p, f"kind {payload.get('kind')!r}, expected {MODEL_KIND!r}")
+    if payload.get("format") != MODEL_FORMAT:
+        raise _bad(p, f"format {payload.get('format')!r}, this glbench reads format {MODEL_FORMAT}")
+    hidden = payload.get("hidden")
+    if isinstance(hidden, bool) or not isinstance(hidden, int) or not 1 <= hidden <= 1024:
+        raise _bad(p, f"hidden must be an integer 1-1024, got {hidden!r}")
+    inputs = payload.get("inputs")
+    if not isinstance(inputs, list) or tuple(inputs) not in (PAPER_INPUTS, FEATURES):
+        raise _bad(p, f"inputs must be {list(PAPER_INPUTS)} or {list(FEATURES)}, got {inputs!r}")
+    lstm = ModeLSTM(hidden, tuple(inputs))
+    state = payload.get("state_dict")
+    if not isinstance(state, dict):
+        raise _bad(p, "state_dict is missing")
+    try:
+        lstm.load_state_dict(state)
+    except (RuntimeError, TypeError, KeyError) as exc:
+        raise _bad(p, f"state_dict does not fit a {hidden}-unit LSTM ({str(exc).splitlines()[0][:160]})") from exc
+    if not all(bool(torch.isfinite(v).all()) for v in lstm.state_dict().values()):
+        raise _bad(p, "state_dict holds non-finite weights")
+    if float(lstm.input_std.min()) <= 0.0:
+        raise _bad(p, "input_std must be > 0")
+    try:
+        compensation = Compensation.from_dict(payload.get("compensation") or {})
+    except GLBenchError as exc:
+        raise _bad(p, str(exc)) from exc
+    meta = payload.get("meta")
+    lstm.eval()
+    return MSLSTMModel(lstm, compensation, meta if isinstance(meta, dict) else {})
+
+
+class EnvelopingForce:
+    """The proximal contact force after the switch as a function of crank angle and
+    current, tabulated over the crank's travel from the switch (see the module's docs).
+
+    Args:
+        theta1_rad: the compensated critical θ1 [rad].
+        width_m: the object's width as the set-up states it [m] (a cylinder's diameter).
+        theta_a_from_rad: the crank angle at the switch [rad].
+        samples: table points.
+
+    Raises:
+        ParameterError: if such an object cannot touch the proximal phalanx there (the
+            estimator then keeps the grasp parallel).
+    """
+
+    def __init__(
+        self,
+        theta1_rad: float,
+        width_m: float,
+        theta_a_from_rad: float,
+        params: GLRobotParams = DEFAULT_PARAMS,
+        motor: MotorParams = DEFAULT_MOTOR,
+        samples: int = 64,
+    ) -> None:
+        self.k1_m = proximal_arm(params, theta1_rad, 0.5 * width_m)
+        if not MIN_ARM_FRACTION * params.l1_m <= self.k1_m <= params.l1_m:
+            raise ParameterError(
+                "setup.gap_m",
+                f"a {width_m * 1e3:.1f} mm object cannot touch the proximal phalanx at θ1 = "
+                f"{math.degrees(theta1_rad):.1f}° (k1 = {self.k1_m * 1e3:.1f} mm)",
+            )
+        theta2 = params.alpha_parallel_rad - theta1_rad
+        _, top = crank_travel(params)
+        grid = np.linspace(theta_a_from_rad, max(top, theta_a_from_rad + 1e-6), samples)
+        theta3 = np.full_like(grid, params.theta3_min_rad)
+        ok = np.zeros(samples, dtype=bool)
+        for i, ta in enumerate(grid):  # where the loop still closes with θ1, θ2 locked
+            try:
+                theta3[i] = float(theta3_from_actuator(params, ta, theta1_rad, theta2))
+                ok[i] = theta3[i] <= params.theta3_max_rad
+            except GLBenchError:
+                ok[i] = False
+        last = int(np.argmin(ok)) if not ok.all() else samples
+        grid, theta3 = grid[: max(last, 1)], np.maximum(theta3[: max(last, 1)], params.theta3_min_rad)
+        k = np.array([self.k1_m, 0.0, 0.0])
+        stops = (Stop.PARALLELOGRAM, Stop.THETA3_MIN)  # θ3 held where the loop puts it
+
+        def f1(tau_a: np.ndarray) -> np.ndarray:
+            out = constrained_contact_forces(
+                params, tau_a, np.full_like(grid, theta1_rad), np.full_like(grid, theta2), theta3,
+                k, (True, False, False), stops,
+            )  # fmt: skip
+            return np.asarray(out.forces_n[..., 0])
+
+        # τa = g(θa)·(kt·i − dry friction): the force is affine in the current
+        gain = np.asarray(actuator_torque(params, 1.0, grid))
+        f_at_0 = f1(np.zeros_like(grid))
+        f_per_tau = f1(np.ones_like(grid)) - f_at_0
+        kt, c = motor.torque_constant_nm_per_a, motor.coulomb_friction_nm
+        self.theta_a = grid
+        self.slope_n_per_a = f_per_tau * gain * kt
+        self.offset_n = f_at_0 - f_per_tau * gain * c
+
+    def force_n(self, theta_a_rad: float, current_a: float) -> float:
+        """The proximal force [N] (never below 0)."""
+        a = float(np.interp(theta_a_rad, self.theta_a, self.offset_n))
+        b = float(np.interp(theta_a_rad, self.theta_a, self.slope_n_per_a))
+        return max(0.0, a + b * current_a)
+
+
+def proximal_arm(params: GLRobotParams, theta1_rad: float, radius_m: float) -> float:
+    """k1 [m]: where a disc of ``radius_m`` centred on the hand's centreline touches the
+    proximal pad face's line at θ1 (parallel pose) — beyond the phalanx (< 0 or > L1)
+    where no such disc can touch it.
+    """
+    faces = pad_faces(params, theta1_rad, params.alpha_parallel_rad - theta1_rad, 0.0)
+    start, d, n = faces.start[0], faces.direction[0], faces.normal[0]
+    # centre = start + t·d + r·n on the centreline: u = −(palm half width) in the finger frame
+    return float((-params.palm_half_width_m - start[0] - radius_m * n[0]) / d[0])
+
+
+class _CrankFromEncoder:
+    """θa from the encoder: nut position s = s(θ1 start) + encoder·pitch/2π, inverted on
+    the slider-crank's table.
+    """
+
+    def __init__(self, params: GLRobotParams, start_theta1_rad: float, samples: int = 721) -> None:
+        lo, hi = crank_travel(params)
+        self._ta = np.linspace(lo, hi, samples)
+        s = np.asarray(nut_position(params, self._ta))
+        order = np.argsort(s)
+        self._s, self._ta = s[order], self._ta[order]
+        self._s0 = float(parallel_nut_position(params, start_theta1_rad))
+        self._per_rad = params.lead_screw_pitch_m / (2.0 * math.pi)
+
+    def theta_a(self, encoder_rad: float) -> float:
+        return float(np.interp(self._s0 + encoder_rad * self._per_rad, self._s, self._ta))
+
+
+class MSLSTMEstimator:
+    """The ``ms-lstm`` estimator for GL-Robot.
+
+    Args:
+        setup: the set-up (its start θ1 homes the encoder; its gap is the object's width).
+        model: the trained model (default: the shipped one).
+        params: GL-Robot's parameters.
+        motor: the motor's parameters.
+    """
+
+    name = "ms-lstm"
+
+    def __init__(
+        self,
+        setup: GraspSetup,
+        model: MSLSTMModel | None = None,
+        params: GLRobotParams = DEFAULT_PARAMS,
+        motor: MotorParams = DEFAULT_MOTOR,
+    ) -> None:
+        self.model = model if model is not None else load_model()
+        self.setup = setup
+        self.params, self.motor = params, motor
+        self._setup_theta1 = theta1_for_gap(params, setup.gap_m)
+        start = setup.start_theta1_rad if setup.start_theta1_rad is not None else self._setup_theta1
+        self.path = ParallelPath(params, start)
+        self._crank = _CrankFromEncoder(params, start)
+        self.features = FeatureStream()
+        self.statistics = CurrentStatistics()
+        self.detector = SwitchDetector(self.model.lstm.streamer(), self.path, self.model.compensation, params)
+        self.contact_theta1_rad: float | None = None
+        self._line: ForceLine | None = None
+        self._enveloping: EnvelopingForce | None = None
+
+    def update(self, reading: DriverReading) -> Estimate:
+        """One tick (see the module's docs)."""
+        feat = self.features.update(reading)
+        f = feat.filtered
+        if self.detector.switch is None:
+            self.detector.update(f.t, feat.vector(self.model.lstm.inputs), f.encoder_rad)
+            if self.detector.switch is not None:
+                ta = self._crank.theta_a(f.encoder_rad)
+                try:
+                    self._enveloping = EnvelopingForce(
+                        self.detector.switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor
+                    )
+                except ParameterError:  # the geometry rules the switch out: stay parallel
+                    self.detector.rejected, self.detector.switch = self.detector.switch, None
+        if self._enveloping is not None:
+            assert self.detector.switch is not None
+            force = self._enveloping.force_n(self._crank.theta_a(f.encoder_rad), f.current_a)
+            return Estimate(reading.t, force, mode="enveloping", theta1_rad=self.detector.switch.theta1_rad)
+        theta1 = self.path.theta1(f.encoder_rad)
+        if self.contact_theta1_rad is None and self.statistics.update(f.t, f.current_a):
+            self.contact_theta1_rad = theta1
+        if self.contact_theta1_rad is None:
+            return Estimate(reading.t, 0.0, mode="parallel", theta1_rad=theta1)
+        # parallel: the statics at the present θ1 (a compliant object lets the pads close on)
+        if self._line is None or abs(theta1 - self._line.theta1_rad) > LINE_STEP_RAD:
+            self._line = ForceLine(theta1, self.params, self.motor)
+        if self._line is None:
+            return Estimate(reading.t, 0.0, mode="parallel", theta1_rad=theta1)
+        return Estimate(reading.t, self._line.force_n(f.current_a), mode="parallel", theta1_rad=theta1)
+
+    def current_for_force(self, force_n: float) -> float:
+        """The model's current for ``force_n`` at the set-up's θ1 (parallel mode)."""
+        return max(0.0, model_current_for_force(self._setup_theta1, force_n, self.params, self.motor))

@@ -1,0 +1,225 @@
+"""The MS-LSTM: its features, the dataset generator, training (deterministic), the
+compensation surface, the model file and its errors."""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import pickle
+
+import numpy as np
+import pytest
+import torch
+
+from glbench.bench.dataset import BLOCK, SequenceSpec, generate, plan_sequences
+from glbench.driver import DriverReading
+from glbench.errors import ParameterError
+from glbench.mechanism import DEFAULT_PARAMS as P
+from glbench.sensing.data import load_dataset
+from glbench.sensing.features import FeatureStream, batch_features
+from glbench.sensing.ms_lstm import MSLSTMModel, load_model, proximal_arm, save_model
+from glbench.sensing.switch import Compensation
+from glbench.sensing.train import TrainConfig, detect, sequence_features, train
+
+
+@pytest.fixture(scope="module")
+def tiny_set(tmp_path_factory):
+    """Four closings on two cylinders at two speeds and two parallel pinches, saved and
+    read back."""
+    plan = plan_sequences(["cylinder_switch_36deg", "cylinder_switch_54deg"], [55.0, 75.0], 1, seed=7)
+    plan += [SequenceSpec(BLOCK, 65.0, 11), SequenceSpec(BLOCK, 65.0, 12)]
+    path = tmp_path_factory.mktemp("data") / "tiny.npz"
+    generate(plan).save(path)
+    return load_dataset(path)
+
+
+def test_streaming_features_equal_the_batch_form():
+    rng = np.random.default_rng(1)
+    t = np.arange(400) * 5e-4
+    current = np.round(0.25 + 0.5 * (t > 0.1) + rng.normal(0.0, 0.03, t.size), 2)
+    encoder = np.cumsum(np.full(t.size, 0.003))
+    stream = FeatureStream()
+    streamed = [
+        stream.update(DriverReading(float(a), float(b), float(c), 0.0))
+        for a, b, c in zip(t, current, encoder, strict=True)
+    ]
+    batch = batch_features(t, current, encoder)
+    assert [f.filtered.current_a for f in streamed] == batch["current_a"].tolist()
+    assert [f.derivative_a_s for f in streamed] == batch["derivative_a_s"].tolist()
+    assert [f.filtered.encoder_rad for f in streamed] == batch["encoder_rad"].tolist()
+
+
+def test_the_dataset_labels_the_switch_and_not_the_pinch(tiny_set):
+    assert len(tiny_set) == 6
+    for i, facts in enumerate(tiny_set.sequences):
+        label = tiny_set.sequence(i)["label"]
+        if facts["object"] == BLOCK:
+            assert facts["true_switch_theta1_rad"] is None and label.sum() == 0
+        else:
+            model_deg = float(facts["object"].split("_")[-1].removesuffix("deg"))
+            # the true switch near the model's angle (placement is randomised by ±0.5 mm)
+            assert math.degrees(facts["true_switch_theta1_rad"]) == pytest.approx(model_deg, abs=1.5)
+            first = int(np.argmax(label))
+            assert label[:first].sum() == 0 and label[first:].all()  # one switch, held
+
+
+def test_the_dataset_is_reproducible_from_its_seed(tiny_set):
+    plan = plan_sequences(["cylinder_switch_36deg", "cylinder_switch_54deg"], [55.0, 75.0], 1, seed=7)[:1]
+    again = generate(plan)
+    first = tiny_set.sequence(0)
+    assert np.array_equal(again.sequence(0)["current_a"], first["current_a"])
+    assert again.sequences[0] == tiny_set.sequences[0]
+
+
+def test_bad_dataset_plans_are_refused():
+    with pytest.raises(ParameterError, match="speeds_rpm"):
+        plan_sequences(["cylinder_switch_30deg"], [5.0], 1, 0)
+    with pytest.raises(ParameterError, match="per_object"):
+        plan_sequences(["cylinder_switch_30deg"], [60.0], 0, 0)
+
+
+def test_an_unreadable_dataset_names_the_file(tmp_path):
+    bad = tmp_path / "x.npz"
+    bad.write_bytes(b"not a zip")
+    with pytest.raises(ParameterError, match=r"x\.npz"):
+        load_dataset(bad)
+
+
+def _file_hash(path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_training_is_deterministic_from_its_seed(tiny_set, tmp_path):
+    config = TrainConfig(hidden=4, epochs=2, batch=2, seed=3)
+    paths = []
+    for name in ("a.pt", "b.pt"):
+        r = train(tiny_set, tiny_set, config)
+        paths.append(tmp_path / name)
+        save_model(paths[-1], MSLSTMModel(r.model, r.compensation, {"metrics": r.metrics}))
+    assert _file_hash(paths[0]) == _file_hash(paths[1])
+    other = train(tiny_set, tiny_set, TrainConfig(hidden=4, epochs=2, batch=2, seed=4))
+    assert not torch.equal(other.model.lstm.weight_ih_l0, r.model.lstm.weight_ih_l0)
+
+
+def test_the_detector_streams_the_labels_the_whole_sequence_gives(tiny_set):
+    torch.manual_seed(0)
+    r = train(tiny_set, tiny_set, TrainConfig(hidden=4, epochs=1, batch=2))
+    seq = sequence_features(tiny_set)[0]
+    with torch.no_grad():
+        whole = (r.model(torch.from_numpy(seq.x).float()[None]) > 0)[0].numpy()
+    streamer = r.model.streamer()
+    streamed = np.array([streamer.step(float(a), float(b)) > 0.0 for a, b in seq.x])
+    assert np.array_equal(streamed, whole)
+    det = detect(r.model, seq)
+    dt = float(seq.t[-1] - seq.t[-2])
+    runs = _runs(whole & (seq.t >= seq.t[0] + det.WARMUP_S), round(det.CONFIRM_S / dt))
+    if det.switch is None:
+        assert runs == []
+    else:  # the switch is the first tick of the first run of enveloping labels long enough
+        assert seq.t[runs[0]] == det.switch.t
+
+
+def _runs(labels: np.ndarray, length: int) -> list[int]:
+    """Starts of the runs of True at least ``length`` + 1 ticks long."""
+    out, start = [], None
+    for k, v in enumerate(labels):
+        if v and start is None:
+            start = k
+        if not v:
+            start = None
+        if start is not None and k - start >= length and (not out or out[-1] != start):
+            out.append(start)
+    return out
+
+
+def test_the_compensation_fit_recovers_a_surface():
+    rng = np.random.default_rng(0)
+    speed = rng.uniform(50.0, 80.0, 300)
+    size = rng.uniform(0.06, 0.12, 300)
+    truth = 0.01 + 2e-4 * (speed - 65.0) + 1e-6 * (speed - 65.0) ** 2 + 30.0 * (size - 0.09) ** 2
+    c = Compensation.fit(speed, size, truth)
+    for v, s in ((55.0, 0.07), (75.0, 0.11), (65.0, 0.09)):
+        expect = 0.01 + 2e-4 * (v - 65.0) + 1e-6 * (v - 65.0) ** 2 + 30.0 * (s - 0.09) ** 2
+        assert c.deviation_rad(v, s) == pytest.approx(expect, abs=1e-9)
+    # clamped to the fit's range: no quartic blow-up far outside it
+    assert c.deviation_rad(600.0, 0.5) == pytest.approx(c.deviation_rad(c.speed_range_rpm[1], c.size_range_m[1]))
+    assert Compensation.from_dict(c.to_dict()) == c
+    with pytest.raises(ParameterError, match="compensation"):
+        Compensation.from_dict({"coefficients": [0.0] * 15})
+    with pytest.raises(ParameterError, match="compensation set"):
+        Compensation.fit(speed[:0], size[:0], truth[:0])
+
+
+def test_the_proximal_arm_of_a_cylinder():
+    """A cylinder of the family touches the proximal pad where the closing model says."""
+    from glbench.mechanism.closing import (
+        Circle,
+        _contacts,  # the model's own contact arm
+        first_contact,
+    )
+    from glbench.objects.family import CENTER_HEIGHT_M, radius_for_switch
+
+    for deg in (30, 44, 60):
+        radius, _ = radius_for_switch(deg)
+        circle = Circle(0.0, CENTER_HEIGHT_M, radius)
+        case, theta1 = first_contact(P, circle)
+        assert case == 3
+        contact = _contacts(P, circle.in_finger_frame(P), (theta1, P.alpha_parallel_rad - theta1, 0.0), (1,))[0]
+        assert proximal_arm(P, theta1, radius) == pytest.approx(contact.arm_m, abs=1e-4)
+
+
+@pytest.fixture(scope="module")
+def model_file(tiny_set, tmp_path_factory):
+    r = train(tiny_set, tiny_set, TrainConfig(hidden=4, epochs=1, batch=2))
+    path = tmp_path_factory.mktemp("model") / "m.pt"
+    save_model(path, MSLSTMModel(r.model, r.compensation, {"note": "test"}))
+    return path
+
+
+def test_the_model_file_round_trips(model_file):
+    m = load_model(model_file)
+    assert m.lstm.hidden == 4 and m.meta == {"note": "test"}
+    again = load_model(model_file)
+    assert torch.equal(again.lstm.head.weight, m.lstm.head.weight)
+
+
+def _payload(path):
+    return torch.load(path, weights_only=True)
+
+
+@pytest.mark.parametrize(
+    ("mutate", "match"),
+    [
+        (lambda p: p.write_bytes(b"\x00" * 100), "not a readable glbench model file"),
+        (lambda p: p.write_bytes(p.read_bytes()[:200]), "not a readable glbench model file"),
+        (lambda p: torch.save({**_payload(p), "kind": "other"}, p), "kind 'other'"),
+        (lambda p: torch.save({**_payload(p), "format": 99}, p), "format 99"),
+        (lambda p: torch.save({**_payload(p), "hidden": 8}, p), "does not fit a 8-unit LSTM"),
+        (lambda p: torch.save({**_payload(p), "compensation": {"coefficients": [1.0]}}, p), "compensation"),
+        (lambda p: torch.save([1, 2, 3], p), "not a model record"),
+        (lambda p: p.write_bytes(pickle.dumps(ParameterError("x", "y"))), "not a readable glbench model file"),
+    ],
+    ids=["zeros", "truncated", "kind", "format", "hidden", "compensation", "list", "pickled-object"],
+)
+@pytest.mark.filterwarnings("ignore:Detected pickle protocol")
+def test_a_corrupt_or_mismatched_model_file_is_a_clear_error(model_file, tmp_path, mutate, match):
+    path = tmp_path / "bad.pt"
+    path.write_bytes(model_file.read_bytes())
+    mutate(path)
+    with pytest.raises(ParameterError, match=match) as info:
+        load_model(path)
+    assert "bad.pt" in str(info.value)
+
+
+def test_a_missing_model_file_says_how_to_make_one(tmp_path):
+    with pytest.raises(ParameterError, match="glbench sensing train"):
+        load_model(tmp_path / "none.pt")
+
+
+def test_non_finite_weights_are_refused(model_file, tmp_path):
+    payload = _payload(model_file)
+    payload["state_dict"]["head.bias"] = torch.tensor([math.nan])
+    path = tmp_path / "nan.pt"
+    torch.save(payload, path)
+    with pytest.raises(ParameterError, match="non-finite"):
+        load_model(path)

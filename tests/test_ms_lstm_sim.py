@@ -1,0 +1,89 @@
+"""The shipped MS-LSTM in the simulator: on closings it was not trained on it estimates
+the grip force better than ``ms`` and ``current-linear``, and force feedback on it lands
+on the set force."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from glbench.bench.calibration import load_calibration
+from glbench.bench.entries import make_controller, make_estimator, parse_entry
+from glbench.bench.squeeze import enveloping_bench, run_squeeze, squeeze_bench
+from glbench.control.close import ForceFeedbackClose
+from glbench.sensing import CurrentLinear
+from glbench.sensing.ms import MSEstimator
+from glbench.sensing.ms_lstm import DEFAULT_MODEL_PATH, MSLSTMEstimator, load_model
+
+HELD_OUT = [("enveloping", 35, 65.0), ("enveloping", 47, 65.0), ("enveloping", 57, 65.0)]
+"""Held-out cylinders (the odd switch angles) at a held-out speed (65 rpm)."""
+POSES = [("parallel", 45, 60.0), ("parallel", 55, 60.0)]
+"""The force sensor at poses between Table III's (the model was trained on no sensor)."""
+
+
+def test_the_shipped_model_says_how_it_was_made():
+    model = load_model(DEFAULT_MODEL_PATH)
+    meta = model.meta
+    assert len(meta["lstm_set_sha256"]) == 64 and len(meta["compensation_set_sha256"]) == 64
+    assert meta["lstm_set_sequences"] >= 1600 and meta["compensation_set_sequences"] >= 1600
+    assert meta["metrics"]["validation_switch"]["switches"] > 0
+
+
+def _closing(kind: str, deg: int, rpm: float, set_force_n: float, seed: int) -> dict[str, float]:
+    """One closing driven by force feedback on ms-lstm; every estimator sees the same
+    readings. Mean estimate and truth over the last 0.5 s of 3 s."""
+    if kind == "enveloping":
+        bench = enveloping_bench(deg, rpm, "transmission", seed)
+    else:
+        bench = squeeze_bench("gl-robot", theta1_deg=deg, gap_m=None, speed=rpm, fidelity="transmission", seed=seed)
+    estimators = {
+        "ms-lstm": MSLSTMEstimator(bench.setup),
+        "ms": MSEstimator(bench.setup),
+        "current-linear": CurrentLinear(load_calibration("gl-robot")),
+    }
+    controller = ForceFeedbackClose(set_force_n, rpm, 6.5)
+    rig = bench.rig
+    reading = rig.read()
+    sums = dict.fromkeys([*estimators, "truth"], 0.0)
+    steps, last = 6000, 1000
+    try:
+        for k in range(steps):
+            estimates = {name: e.update(reading) for name, e in estimators.items()}
+            reading = rig.tick(controller.step(reading, estimates["ms-lstm"]))
+            if k >= steps - last:
+                sums["truth"] += bench.sensor_force_n()
+                for name, e in estimates.items():
+                    sums[name] += e.force_n
+    finally:
+        rig.world.close()
+    return {k: v / last for k, v in sums.items()}
+
+
+def test_ms_lstm_beats_ms_and_current_linear_on_held_out_closings():
+    errors: dict[str, list[float]] = {"ms-lstm": [], "ms": [], "current-linear": []}
+    for i, (kind, deg, rpm) in enumerate(HELD_OUT + POSES):
+        r = _closing(kind, deg, rpm, 100.0, seed=100 + i)
+        for name, found in errors.items():
+            found.append(abs(r[name] - r["truth"]))
+    mean = {name: float(np.mean(e)) for name, e in errors.items()}
+    assert mean["ms-lstm"] < mean["ms"], mean
+    assert mean["ms-lstm"] < mean["current-linear"], mean
+
+
+FORCE_FEEDBACK_TOLERANCE = 0.05
+"""Force feedback on ms-lstm lands within 5 % of the set force on the force sensor
+(measured: within 2.1 % at θ1 = 45° and 55°, 50–200 N)."""
+
+
+@pytest.mark.parametrize("theta1_deg", [45.0, 55.0])
+@pytest.mark.parametrize("set_force_n", [50.0, 125.0, 200.0])
+def test_force_feedback_on_ms_lstm_lands_on_the_set_force(theta1_deg, set_force_n):
+    entry = parse_entry("gl-robot/ms-lstm/force-feedback")
+    bench = squeeze_bench("gl-robot", theta1_deg=theta1_deg, gap_m=None, speed=60.0, fidelity="transmission", seed=3)
+    estimator = make_estimator(entry, bench.setup, bench.sensor_force_n)
+    controller = make_controller(entry, estimator, set_force_n, 60.0)
+    try:
+        result = run_squeeze(bench, estimator, controller, settle_s=3.0, average_s=0.5)
+    finally:
+        bench.rig.world.close()
+    assert result.measured_force_n == pytest.approx(set_force_n, rel=FORCE_FEEDBACK_TOLERANCE)
