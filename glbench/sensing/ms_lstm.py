@@ -341,8 +341,6 @@ class MSLSTMEstimator:
         # parallel: the statics at the present θ1 (a compliant object lets the pads close on)
         if self._line is None or abs(theta1 - self._line.theta1_rad) > LINE_STEP_RAD:
             self._line = ForceLine(theta1, self.params, self.motor)
-        if self._line is None:
-            return Estimate(reading.t, 0.0, mode="parallel", theta1_rad=theta1)
         return Estimate(reading.t, self._line.force_n(f.current_a), mode="parallel", theta1_rad=theta1)
 
     def current_for_force(self, force_n: float) -> float:
