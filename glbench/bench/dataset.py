@@ -148,16 +148,17 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
         Holder(rig.world, bench.obj)
         dt = rig.world.settings.timestep_s
         command = DriverCommand(speed_rpm=spec.speed_rpm, current_limit_a=CEILING_A)
-        estimator = MSEstimator(bench.squeeze.setup)
-        controller = ForceFeedbackClose(set_force, spec.speed_rpm, CEILING_A) if set_force is not None else None
+        feedback = None  # the force-feedback closing: ms and its controller
+        if set_force is not None:
+            feedback = (MSEstimator(bench.squeeze.setup), ForceFeedbackClose(set_force, spec.speed_rpm, CEILING_A))
         t, current, encoder = [], [], []
         contact_index: int | None = None  # the first proximal contact: the switch
         touch_index: int | None = None  # the first contact of any phalanx
         critical: float | None = None
         reading = rig.read()
         for i in range(round(MAX_S / dt)):
-            if controller is not None:
-                command = controller.step(reading, estimator.update(reading))
+            if feedback is not None:
+                command = feedback[1].step(reading, feedback[0].update(reading))
             reading = rig.tick(command)
             t.append(reading.t)
             current.append(reading.current_a)

@@ -37,11 +37,12 @@ class Features:
     derivative_a_s: float
     speed_rad_s: float
 
-    def vector(self, names: tuple[str, ...]) -> tuple[float, ...]:
-        """The named features (``current_a``, ``derivative_a_s``, ``speed_rad_s``) in order."""
-        values = {"current_a": self.filtered.current_a, "derivative_a_s": self.derivative_a_s}
-        values["speed_rad_s"] = self.speed_rad_s
-        return tuple(values[n] for n in names)
+    @property
+    def values(self) -> tuple[float, float, float]:
+        """The features in :data:`glbench.sensing.lstm.FEATURES` order; a model reads a
+        prefix of it.
+        """
+        return (self.filtered.current_a, self.derivative_a_s, self.speed_rad_s)
 
 
 class FeatureStream:
@@ -72,9 +73,9 @@ def batch_features(
     gives, float for float): ``current_a``, ``derivative_a_s``, ``speed_rad_s``,
     ``encoder_rad`` (delayed), ``t`` (delayed).
     """
-    rows = zip(t, current_a, encoder_rad, strict=True)
-    readings = [DriverReading(float(a), float(b), float(c), 0.0) for a, b, c in rows]
-    out = CurrentPipeline().batch(readings)
+    if not len(t) == len(current_a) == len(encoder_rad):
+        raise ValueError("t, current_a and encoder_rad must have the same length")
+    out = CurrentPipeline().batch_arrays(t, current_a, encoder_rad)
     c = out["current_a"]
     d = np.zeros_like(c)
     if len(c) > 1:

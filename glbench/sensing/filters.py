@@ -159,11 +159,26 @@ class CurrentPipeline:
 
     def batch(self, readings: Sequence[DriverReading]) -> dict[str, NDArray[np.float64]]:
         """A whole sequence of readings (a fresh pipeline's outputs), as arrays by field."""
+        return self.batch_arrays(
+            [r.t for r in readings],
+            [r.current_a for r in readings],
+            [r.encoder_rad for r in readings],
+            [r.velocity_rad_s for r in readings],
+        )
+
+    def batch_arrays(
+        self,
+        t: Sequence[float] | NDArray[np.float64],
+        current_a: Sequence[float] | NDArray[np.float64],
+        encoder_rad: Sequence[float] | NDArray[np.float64],
+        velocity_rad_s: Sequence[float] | NDArray[np.float64] | None = None,
+    ) -> dict[str, NDArray[np.float64]]:
+        """:meth:`batch` on the readings' fields as arrays (no velocity: zeros)."""
         fresh = CurrentPipeline(self.median.window, self.mean.window)
-        current = fresh.mean.batch(fresh.median.batch([r.current_a for r in readings]))
+        velocity = np.zeros(len(t)) if velocity_rad_s is None else velocity_rad_s
         return {
-            "t": fresh._t.batch([r.t for r in readings]),
-            "current_a": current,
-            "encoder_rad": fresh._encoder.batch([r.encoder_rad for r in readings]),
-            "velocity_rad_s": fresh._velocity.batch([r.velocity_rad_s for r in readings]),
+            "t": fresh._t.batch(t),
+            "current_a": fresh.mean.batch(fresh.median.batch(current_a)),
+            "encoder_rad": fresh._encoder.batch(encoder_rad),
+            "velocity_rad_s": fresh._velocity.batch(velocity),
         }

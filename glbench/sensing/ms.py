@@ -52,10 +52,13 @@ class ParallelPath:
         self._nut = np.asarray(parallel_nut_position(params, self._theta1))
         self._s0 = float(np.interp(start_theta1_rad, self._theta1, self._nut))
 
+    def nut_m(self, encoder_rad: float) -> float:
+        """The nut's position [m] at a motor angle from the encoder's zero."""
+        return self._s0 + encoder_rad * self.params.lead_screw_pitch_m / (2.0 * math.pi)
+
     def theta1(self, encoder_rad: float) -> float:
         """θ1 [rad] at a motor angle from the encoder's zero (closing positive)."""
-        s = self._s0 + encoder_rad * self.params.lead_screw_pitch_m / (2.0 * math.pi)
-        return float(np.interp(s, self._nut, self._theta1))
+        return float(np.interp(self.nut_m(encoder_rad), self._nut, self._theta1))
 
 
 class CurrentStatistics:

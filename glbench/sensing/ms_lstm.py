@@ -56,7 +56,7 @@ from glbench.driver.types import DriverReading
 from glbench.errors import GLBenchError, ParameterError
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.drive import actuator_torque
-from glbench.mechanism.kinematics import nut_position, parallel_nut_position, theta3_from_actuator
+from glbench.mechanism.kinematics import nut_position, theta3_from_actuator
 from glbench.mechanism.statics import Stop, constrained_contact_forces
 from glbench.mechanism.workspace import crank_travel, pad_faces
 from glbench.sensing.base import Estimate, GraspSetup
@@ -265,21 +265,20 @@ def proximal_arm(params: GLRobotParams, theta1_rad: float, radius_m: float) -> f
 
 
 class _CrankFromEncoder:
-    """θa from the encoder: nut position s = s(θ1 start) + encoder·pitch/2π, inverted on
+    """θa from the encoder: the nut's position (:meth:`ParallelPath.nut_m`) inverted on
     the slider-crank's table.
     """
 
-    def __init__(self, params: GLRobotParams, start_theta1_rad: float, samples: int = 721) -> None:
+    def __init__(self, params: GLRobotParams, path: ParallelPath, samples: int = 721) -> None:
         lo, hi = crank_travel(params)
-        self._ta = np.linspace(lo, hi, samples)
-        s = np.asarray(nut_position(params, self._ta))
+        ta = np.linspace(lo, hi, samples)
+        s = np.asarray(nut_position(params, ta))
         order = np.argsort(s)
-        self._s, self._ta = s[order], self._ta[order]
-        self._s0 = float(parallel_nut_position(params, start_theta1_rad))
-        self._per_rad = params.lead_screw_pitch_m / (2.0 * math.pi)
+        self._s, self._ta = s[order], ta[order]
+        self._path = path
 
     def theta_a(self, encoder_rad: float) -> float:
-        return float(np.interp(self._s0 + encoder_rad * self._per_rad, self._s, self._ta))
+        return float(np.interp(self._path.nut_m(encoder_rad), self._s, self._ta))
 
 
 class MSLSTMEstimator:
@@ -307,10 +306,11 @@ class MSLSTMEstimator:
         self._setup_theta1 = theta1_for_gap(params, setup.gap_m)
         start = setup.start_theta1_rad if setup.start_theta1_rad is not None else self._setup_theta1
         self.path = ParallelPath(params, start)
-        self._crank = _CrankFromEncoder(params, start)
+        self._crank = _CrankFromEncoder(params, self.path)
         self.features = FeatureStream()
         self.statistics = CurrentStatistics()
         self.detector = SwitchDetector(self.model.lstm.streamer(), self.path, self.model.compensation, params)
+        self._inputs = len(self.model.lstm.inputs)  # a prefix of FEATURES
         self.contact_theta1_rad: float | None = None
         self._line: ForceLine | None = None
         self._enveloping: EnvelopingForce | None = None
@@ -320,19 +320,19 @@ class MSLSTMEstimator:
         feat = self.features.update(reading)
         f = feat.filtered
         if self.detector.switch is None:
-            self.detector.update(f.t, feat.vector(self.model.lstm.inputs), f.encoder_rad)
-            if self.detector.switch is not None:
-                ta = self._crank.theta_a(f.encoder_rad)
+            self.detector.update(f.t, feat.values[: self._inputs], f.encoder_rad)
+        switch = self.detector.switch
+        if switch is not None:
+            ta = self._crank.theta_a(f.encoder_rad)
+            if self._enveloping is None:  # the switch's tick
                 try:
-                    self._enveloping = EnvelopingForce(
-                        self.detector.switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor
-                    )
+                    self._enveloping = EnvelopingForce(switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor)
                 except ParameterError:  # the geometry rules the switch out: stay parallel
-                    self.detector.rejected, self.detector.switch = self.detector.switch, None
+                    self.detector.rejected, self.detector.switch = switch, None
         if self._enveloping is not None:
-            assert self.detector.switch is not None
-            force = self._enveloping.force_n(self._crank.theta_a(f.encoder_rad), f.current_a)
-            return Estimate(reading.t, force, mode="enveloping", theta1_rad=self.detector.switch.theta1_rad)
+            assert switch is not None
+            force = self._enveloping.force_n(ta, f.current_a)
+            return Estimate(reading.t, force, mode="enveloping", theta1_rad=switch.theta1_rad)
         theta1 = self.path.theta1(f.encoder_rad)
         if self.contact_theta1_rad is None and self.statistics.update(f.t, f.current_a):
             self.contact_theta1_rad = theta1
