@@ -109,3 +109,20 @@ def test_straight_line_keeps_orientation(arm):
         assert pose.rotation[:, 2] == pytest.approx([0.0, 0.0, -1.0], abs=1e-6)
         assert pose.position_m[:2] == pytest.approx([0.0, 0.0], abs=1e-6)
     assert kin.fk(path[-1]).position_m[2] == pytest.approx(0.40, abs=1e-6)
+
+
+def test_payload_torques_are_the_work_of_the_weight(arm):
+    """A point mass at the tcp adds m·g·∂z_tcp/∂q_i to joint i (virtual work; the
+    derivative by central differences of the forward kinematics)."""
+    kin = arm[0]
+    q = np.array(kin.spec.home_rad)
+    added = kin.payload_torques(q, 2.0) - kin.gravity(q)
+    h = 1e-6
+    dz = [(kin.fk(q + h * e).position_m[2] - kin.fk(q - h * e).position_m[2]) / (2 * h) for e in np.eye(kin.nq)]
+    assert np.allclose(added, 2.0 * 9.81 * np.array(dz), atol=1e-6)
+
+
+def test_effort_limits_are_the_descriptions(arm):
+    kin, cid, body, joints, _ = arm
+    expected = [pb.getJointInfo(body, joints[n], physicsClientId=cid)[10] for n in kin.spec.joints]
+    assert np.allclose(kin.effort_limits, expected)

@@ -8,9 +8,17 @@ import numpy as np
 import pybullet as pb
 import pytest
 
+from glbench.description.gl_robot import FINGERS
+from glbench.mechanism.params import PHALANX_NAMES
 from glbench.objects import object_set
 from glbench.sim.fixtures import slide_body
-from glbench.sim.instruments import Dynamometer, ForceSensor, contact_normal_sum_n, force_sensor_rig
+from glbench.sim.instruments import (
+    CylinderDynamometer,
+    Dynamometer,
+    ForceSensor,
+    contact_normal_sum_n,
+    force_sensor_rig,
+)
 from glbench.sim.objects import calibrate_compliant, render_calibrations
 from glbench.sim.settings import settings_for
 from glbench.sim.world import World
@@ -31,6 +39,45 @@ def test_force_sensor_reads_a_known_load_within_its_resolution(mass_kg):
         assert abs(sensor.reading_n() - load) <= sensor.resolution_n
     finally:
         world.close()
+
+
+@pytest.mark.parametrize("mass_kg", [1.0, 10.2])
+def test_cylinder_dynamometer_reads_a_known_load_within_its_resolution(mass_kg):
+    """A block resting on the fixed cylinder stands in for both fingers' proximal
+    phalanges: each finger's sum is the block's weight, and so is their mean."""
+    world = World(settings_for("transmission"), table=False)
+    try:
+        c = world.client
+        shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=0.04, height=0.1, physicsClientId=c)
+        turned = pb.getQuaternionFromEuler([np.pi / 2, 0.0, 0.0])
+        cylinder = pb.createMultiBody(0.0, shape, -1, [0.0, 0.0, 0.0], turned, physicsClientId=c)
+        block = world.add_box((0.01, 0.01, 0.01), (0.0, 0.0, 0.0505), mass_kg=mass_kg)
+        links = {f"{f}_{p}": (-1 if p == PHALANX_NAMES[0] else 7) for f in FINGERS for p in PHALANX_NAMES}
+        gauge = CylinderDynamometer(world, cylinder, block, links)
+        for _ in range(1000):
+            world.step()
+        load = mass_kg * world.settings.gravity_m_s2
+        assert gauge.phalanx_normal_n("r")[1:] == (0.0, 0.0)  # nothing on the other "phalanges"
+        assert abs(gauge.reading_n() - load) <= gauge.resolution_n
+    finally:
+        world.close()
+
+
+def test_cylinder_dynamometer_reads_the_wrap_as_the_ground_truth():
+    """GL-Robot wrapping the 40° graded cylinder: the dynamometer's reading is the
+    ground truth's phalanx forces, a finger summed and the fingers averaged."""
+    from glbench.bench.squeeze import enveloping_bench
+    from glbench.driver import DriverCommand
+
+    bench = enveloping_bench(40.0, 60.0, "transmission", 0)
+    try:
+        bench.rig.run(DriverCommand(speed_rpm=60.0, current_limit_a=2.0), 2.5)
+        truth = bench.rig.truth()
+        expected = 0.5 * truth.total_normal_n()
+        assert truth.mode("r") == "enveloping" and expected > 50.0
+        assert abs(bench.sensor_force_n() - expected) <= 0.5 * CylinderDynamometer.RESOLUTION_N + 1e-9
+    finally:
+        bench.rig.world.close()
 
 
 def test_force_sensor_mounts_at_the_distal_midpoints():

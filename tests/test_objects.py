@@ -17,8 +17,9 @@ from glbench.mechanism.closing import Circle, first_contact
 from glbench.objects import ObjectSpecError, object_set
 from glbench.objects.build import build
 from glbench.objects.family import CENTER_HEIGHT_M, FAMILY_DEG, HELD_OUT_DEG
+from glbench.objects.grasp import closing_interval
 from glbench.objects.registry import ObjectSet, stale_objects
-from glbench.objects.spec import load_spec, parse_spec
+from glbench.objects.spec import GraspSpec, load_spec, parse_spec
 from glbench.sim.objects import load_object
 from glbench.sim.settings import settings_for
 from glbench.sim.world import World
@@ -165,8 +166,10 @@ def _good() -> dict:
         (lambda d: d["parts"][0].update(size_m=[0.05, -0.05, 0.05]), "parts[0].size_m"),
         (lambda d: d["grasps"][0].update(mode="pinch"), "grasps[0].mode"),
         (lambda d: d.pop("grasps"), "grasps"),
+        (lambda d: d.update(fragile={"crush_force_n": 5.0, "source": "s", "stiffness_n_per_m": -1.0}),
+         "fragile.stiffness_n_per_m"),
     ],
-)
+)  # fmt: skip
 def test_bad_spec_names_the_object_and_the_field(change, field):
     data = _good()
     change(data)
@@ -235,3 +238,33 @@ def test_generation_refuses_a_bad_spec_and_writes_nothing(tmp_path):
     with pytest.raises(GLBenchError, match="mass_kg"):
         generate_objects(root)
     assert not (root / "rubiks_cube" / "rubiks_cube.urdf").exists()
+
+
+def test_a_grasp_in_another_resting_pose_closes_on_the_object_as_it_rests():
+    """The cracker box lying (turned 90° about x, its frame's origin raised 79 mm) stands
+    158 mm tall over y ∈ [−210, 0] mm: a pinch along x at 120 mm up meets its 60 mm
+    thickness (the box unraised would end at 79 mm), and a line above it meets none."""
+    built = OBJECTS.built("cracker_box")
+    lying = GraspSpec("across", "lying", (0.0, -0.105, 0.12), 0.0, "parallel")
+    a, b = closing_interval(built, lying, 0.2)
+    assert (a, b) == (pytest.approx(-0.030, abs=1e-6), pytest.approx(0.030, abs=1e-6))
+    above = GraspSpec("above", "lying", (0.0, -0.105, 0.17), 0.0, "parallel")
+    with pytest.raises(ValueError, match="no material"):
+        closing_interval(built, above, 0.2)
+
+
+def test_a_fragile_shell_gets_its_stiffness_as_contact_stiffness():
+    spec = OBJECTS.spec("egg")
+    assert spec.fragile is not None and spec.fragile.stiffness_n_per_m == pytest.approx(1.3e5)
+    world = World(settings_for("transmission"))
+    try:
+        obj = load_object(world, OBJECTS, "egg")
+        info = pb.getDynamicsInfo(obj.body, -1, physicsClientId=world.client)
+        damping, stiffness = info[8], info[9]
+        # two contacts in series make the plates' 130 N/mm; each critically damped
+        assert stiffness == pytest.approx(2.6e5)
+        assert damping == pytest.approx(2.0 * math.sqrt(2.6e5 * 0.058))
+        rigid = load_object(world, OBJECTS, "coin", (0.2, 0.0))
+        assert pb.getDynamicsInfo(rigid.body, -1, physicsClientId=world.client)[9] < 0.0  # solver default
+    finally:
+        world.close()

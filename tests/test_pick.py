@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from glbench.errors import ParameterError
 from glbench.objects import object_set
 from glbench.sim.pick import run_pick
 
@@ -15,6 +16,7 @@ def test_gl_robot_lifts_objects_from_their_canonical_grasp(name):
     r = run_pick(name)
     assert r.outcome == "lifted", r
     assert r.lifted_m > 0.09
+    assert r.rotation_rad < 0.1  # these stay put in the grip (< 6°)
 
 
 def test_a_held_object_swings_with_the_shake():
@@ -30,6 +32,32 @@ def test_the_paper_sheet_is_an_honest_failure():
     assert r.lifted_m < 0.01
 
 
+def test_a_fragile_object_is_closed_on_by_force_feedback_and_survives():
+    """The egg (crush 30 N): GL-Robot's sensorless force feedback stops the close on the
+    ms-lstm estimate and squeezes it less than the planner's current limit does."""
+    crush = OBJECTS.spec("egg").fragile.crush_force_n
+    feedback = run_pick("egg")  # a fragile object's default
+    assert feedback.outcome == "lifted", feedback
+    assert feedback.peak_squeeze_n < 0.85 * crush
+    limit = run_pick("egg", controller="current-limit")
+    assert limit.peak_squeeze_n > feedback.peak_squeeze_n + 3.0
+
+
+def test_an_object_the_arm_cannot_carry_is_refused_before_it_moves():
+    """30 kg at the tcp pointing down: the UR5's elbow (150 N·m) and wrist 1 (28 N·m)
+    are over their limits wherever it stands; the 25 kg dumbbell is within them."""
+    r = run_pick("dumbbell_30kg", "grip_pinch")
+    assert r.outcome == "arm_overload"
+    assert "elbow_joint" in r.detail and "wrist_1_joint" in r.detail and r.lifted_m == 0.0
+
+
+def test_bad_grasp_or_controller_is_named():
+    with pytest.raises(ParameterError, match="grasp"):
+        run_pick("coin", "handle_pinch")
+    with pytest.raises(ParameterError, match="controller"):
+        run_pick("coin", controller="gentle")
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", OBJECTS.names())
 def test_every_object_lifts_in_a_canonical_grasp(name):
@@ -38,7 +66,7 @@ def test_every_object_lifts_in_a_canonical_grasp(name):
     for r in results:
         print(
             f"{name}/{r.grasp}: {r.outcome} lifted {r.lifted_m * 1e3:.1f} mm peak {r.peak_squeeze_n:.1f} N "
-            f"hold {r.hold_squeeze_n:.1f} N mode {r.mode}"
+            f"hold {r.hold_squeeze_n:.1f} N mode {r.mode} rotation {r.rotation_rad:.2f} rad {r.detail}"
         )
     if any(not g.expect_lift for g in spec.grasps):
         assert all(r.outcome != "lifted" for r in results)

@@ -198,6 +198,7 @@ def gl_cylinder_bench(
     from glbench.objects import object_set
     from glbench.objects.family import CENTER_HEIGHT_M
     from glbench.sim.agreement import SIDEWAYS, robot_class
+    from glbench.sim.instruments import CylinderDynamometer
     from glbench.sim.rig import GripperRig
 
     spec = object_set().spec(cylinder)
@@ -219,16 +220,22 @@ def gl_cylinder_bench(
     mass = spec.mass_kg * mass_scale + HOOK_KG
     obj = pb.createMultiBody(mass, shape, -1, list(centre), list(axis_orn), physicsClientId=c)
     pb.changeDynamics(obj, -1, lateralFriction=spec.friction * friction_scale, physicsClientId=c)
-    return _gl_bench(world, robot, int(obj), 2.0 * radius, t0, speed_rpm, seed, GripperRig)
+    dynamometer = CylinderDynamometer(world, int(obj), robot.body, robot.link)
+    return _gl_bench(world, robot, int(obj), 2.0 * radius, t0, speed_rpm, seed, GripperRig, dynamometer.reading_n)
 
 
-def _gl_bench(world, robot, obj, gap, start, speed_rpm, seed, rig_class) -> PullBench:  # type: ignore[no-untyped-def]
+def _gl_bench(world, robot, obj, gap, start, speed_rpm, seed, rig_class, reading=None) -> PullBench:  # type: ignore[no-untyped-def]
+    """The squeeze and pull set-up; ``reading`` is the instrument's normal force (by
+    default a finger's phalanges summed from the ground truth, the mean of the two).
+    """
     from glbench.driver import MotorDriver
     from glbench.sim.agreement import SIDEWAYS
 
     rig = rig_class(world, robot, MotorDriver(robot.params, seed=seed, noise=True), obj=obj)
 
     def normal() -> float:
+        if reading is not None:
+            return float(reading())
         truth = rig.truth()
         return 0.5 * truth.total_normal_n()
 

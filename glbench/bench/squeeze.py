@@ -147,8 +147,9 @@ def _baseline_bench(name: str, gap_m: float, speed_m_s: float, fidelity: str, se
 
 def enveloping_bench(theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> SqueezeBench:
     """GL-Robot about to wrap the graded cylinder that switches at ``theta1_deg``, the
-    cylinder fixed on its mount (the multi-point set-up, Fig. 10-D); the "sensor" is the
-    ground-truth normal force of a finger's phalanges, summed (mean of the two fingers).
+    cylinder fixed on its mount (the multi-point set-up, Fig. 10-D); the sensor is the
+    cylinder's dynamometer (:class:`glbench.sim.instruments.CylinderDynamometer`: a
+    finger's phalanges summed, the mean of the two fingers, at 0.1 N).
     """
     from glbench.bench.pull import Holder, gl_cylinder_bench
 

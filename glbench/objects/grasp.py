@@ -27,9 +27,11 @@ def _rest_rotation(rpy: tuple[float, float, float]) -> Array:
     return np.asarray(trimesh.transformations.euler_matrix(*rpy, axes="sxyz")[:3, :3])
 
 
-def _clip(piece: trimesh.Trimesh, origin: Array, direction: Array, rot: Array) -> tuple[float, float] | None:
+def _clip(
+    piece: trimesh.Trimesh, origin: Array, direction: Array, rot: Array, shift: Array
+) -> tuple[float, float] | None:
     normals = piece.face_normals @ rot.T
-    points = piece.triangles[:, 0, :] @ rot.T
+    points = piece.triangles[:, 0, :] @ rot.T + shift
     offsets = np.einsum("ij,ij->i", normals, points)
     lo, hi = -math.inf, math.inf
     a = normals @ direction
@@ -59,7 +61,9 @@ def closing_interval(
     Raises:
         ValueError: if no material lies on the closing line within reach.
     """
-    rot = _rest_rotation(built.spec.rest_pose(grasp.rest_pose).rpy_rad)
+    rest = built.spec.rest_pose(grasp.rest_pose)
+    rot = _rest_rotation(rest.rpy_rad)
+    shift = np.array([0.0, 0.0, rest.origin_height_m])  # the object frame's origin rests this high
     direction = np.array([math.cos(grasp.yaw_rad), math.sin(grasp.yaw_rad), 0.0])
     across = np.array([-direction[1], direction[0], 0.0])
     centre = np.asarray(grasp.center_m, dtype=float)
@@ -67,7 +71,7 @@ def closing_interval(
     for body in built.bodies:
         for piece in body.pieces:
             for off, dz in itertools.product(PAD_LINES_M, heights_m):
-                span = _clip(piece, centre + off * across + np.array([0.0, 0.0, dz]), direction, rot)
+                span = _clip(piece, centre + off * across + np.array([0.0, 0.0, dz]), direction, rot, shift)
                 if span is None:
                     continue
                 a, b = max(span[0], -reach_m), min(span[1], reach_m)

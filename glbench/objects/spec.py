@@ -115,7 +115,9 @@ class RestPose:
 
 @dataclass(frozen=True)
 class GraspSpec:
-    """A canonical top-down grasp, given in the object frame of a resting pose, and
+    """A canonical top-down grasp, given in the table frame of the object resting in
+    ``rest_pose`` at the origin (z up from the table top; for a pose other than the
+    first, the object frame turned by the pose and raised by its origin height), and
     independent of the gripper: a planner turns it into a hand pose.
 
     Attributes:
@@ -145,10 +147,19 @@ class FragileSpec:
     """The break criterion: the object is crushed when the gripper's squeeze force —
     the larger of the two fingers' total normal forces on it, the load between a
     compression tester's plates — exceeds ``crush_force_n`` [N]; ``source`` says where
-    the figure comes from."""
+    the figure comes from.
+
+    ``stiffness_n_per_m``, if given, is the object's stiffness between two flat plates
+    (the slope of a compression test's force–deflection curve) [N/m]: the simulation
+    gives each of its contacts twice that stiffness, so that the two pads' contacts in
+    series squeeze it as the plates do (:func:`glbench.sim.objects.load_object`).
+    Without it the object is as rigid as the solver makes it, and an impact at closing
+    speed loads it far beyond what its shell would.
+    """
 
     crush_force_n: float
     source: str
+    stiffness_n_per_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -416,7 +427,8 @@ def parse_spec(name: str, data: Mapping[str, Any], folder: Path | None = None) -
     fragile = None
     if r.has("fragile"):
         f = _Reader(name, r.table("fragile"), "fragile.")
-        fragile = FragileSpec(f.number("crush_force_n", lo=0.0, open_lo=True, hi=1e4), f.text("source"))
+        stiffness = f.number("stiffness_n_per_m", lo=0.0, open_lo=True, hi=1e9) if f.has("stiffness_n_per_m") else None
+        fragile = FragileSpec(f.number("crush_force_n", lo=0.0, open_lo=True, hi=1e4), f.text("source"), stiffness)
     compliant = None
     if r.has("compliant"):
         c = _Reader(name, r.table("compliant"), "compliant.")

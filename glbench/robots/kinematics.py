@@ -112,6 +112,18 @@ class ArmKinematics:
         """Joint torques [N·m] that hold the arm and the hand still against gravity."""
         return np.array(pin.computeGeneralizedGravity(self.model, self.data, self._check(q)))
 
+    def payload_torques(self, q: Array, mass_kg: float) -> Array:
+        """Joint torques [N·m] that hold the arm, the hand and a payload of ``mass_kg``
+        at the tcp still against gravity (the payload as a point mass at the tcp).
+        """
+        weight = np.array([0.0, 0.0, -9.81 * mass_kg])
+        return self.gravity(q) - self.jacobian(q)[:3].T @ weight
+
+    @property
+    def effort_limits(self) -> Array:
+        """The arm joints' torque limits [N·m] (the description's effort limits)."""
+        return np.array(self.model.effortLimit)
+
     def ik(
         self,
         target: FramePose,

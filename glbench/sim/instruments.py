@@ -7,6 +7,9 @@ with a stated resolution.
 * :class:`Dynamometer` — a spring scale on a screw slide that pulls a grasped object
   at a slow constant rate along a direction (radial y or axial z, Fig. 10-B, C) and
   records the force at which the object slips relative to the gripper.
+* :class:`CylinderDynamometer` — the multi-point set-up (Fig. 10-D): a cylinder on its
+  mount that reads the normal force each phalanx of each finger puts on it, and
+  reports a finger's phalanges summed.
 """
 
 from __future__ import annotations
@@ -16,11 +19,20 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pybullet as pb
 
+from glbench.description.gl_robot import FINGERS
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
+from glbench.mechanism.params import PHALANX_NAMES
 from glbench.sim.rig import GripperRig
 from glbench.sim.world import World
 
-__all__ = ["Dynamometer", "ForceSensor", "contact_normal_sum_n", "force_sensor_rig", "quantise"]
+__all__ = [
+    "CylinderDynamometer",
+    "Dynamometer",
+    "ForceSensor",
+    "contact_normal_sum_n",
+    "force_sensor_rig",
+    "quantise",
+]
 
 
 def quantise(value: float, resolution: float) -> float:
@@ -57,6 +69,57 @@ class ForceSensor:
 
     def reading_n(self) -> float:
         """What the sensor displays [N]."""
+        return quantise(self.true_force_n(), self.resolution_n)
+
+
+class CylinderDynamometer:
+    """The cylinder of the multi-point enveloping set-up (Fig. 10-D): load cells under
+    its surface read the normal force [N] each phalanx of GL-Robot puts on it; the
+    reading is a finger's phalanges summed, the mean of the two fingers (what the
+    estimators estimate: one finger's grip), at the stated resolution.
+
+    Args:
+        world: the world.
+        body: the cylinder.
+        robot_body: GL-Robot's body.
+        phalanx_links: ``"<finger>_<phalanx>"`` → link index of GL-Robot's phalanges.
+        resolution_n: the reading's resolution.
+    """
+
+    RESOLUTION_N = 0.1
+    """The force sensor's converter (500 N over 12 bits: 0.12 N, quoted as 0.1 N)."""
+
+    def __init__(
+        self,
+        world: World,
+        body: int,
+        robot_body: int,
+        phalanx_links: dict[str, int],
+        resolution_n: float = RESOLUTION_N,
+    ) -> None:
+        self.world = world
+        self.body = body
+        self.robot_body = robot_body
+        self.links = {f: tuple(phalanx_links[f"{f}_{p}"] for p in PHALANX_NAMES) for f in FINGERS}
+        self.resolution_n = resolution_n
+
+    def phalanx_normal_n(self, finger: str) -> tuple[float, ...]:
+        """The unquantised normal force [N] of each phalanx of ``finger`` on the
+        cylinder, in :data:`~glbench.mechanism.params.PHALANX_NAMES` order.
+        """
+        c = self.world.client
+        points = (
+            pb.getContactPoints(bodyA=self.robot_body, bodyB=self.body, linkIndexA=link, physicsClientId=c)
+            for link in self.links[finger]
+        )
+        return tuple(sum(float(cp[9]) for cp in cps) for cps in points)
+
+    def true_force_n(self) -> float:
+        """A finger's phalanges summed, the mean of the two fingers [N] (unquantised)."""
+        return sum(sum(self.phalanx_normal_n(f)) for f in FINGERS) / len(FINGERS)
+
+    def reading_n(self) -> float:
+        """What the dynamometer displays [N]."""
         return quantise(self.true_force_n(), self.resolution_n)
 
 

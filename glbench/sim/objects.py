@@ -61,6 +61,13 @@ class SimObject:
         pos, q = pb.multiplyTransforms(com, orn, inv[0], inv[1])
         return (pos[0], pos[1], pos[2]), (q[0], q[1], q[2], q[3])
 
+    def com_m(self) -> tuple[float, float, float]:
+        """The base's centre of mass in the world [m] (the whole object's, but for the
+        elastic ring's moving half).
+        """
+        pos = pb.getBasePositionAndOrientation(self.body, physicsClientId=self.world.client)[0]
+        return (pos[0], pos[1], pos[2])
+
     def deflection_m(self) -> float:
         """The compliant object's deflection Δd [m] (0 for a rigid one)."""
         if self.spec.compliant is None:
@@ -119,6 +126,13 @@ def load_object(
             physicsClientId=c,
         )
         pb.changeDynamics(body, link, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
+    if spec.fragile is not None and spec.fragile.stiffness_n_per_m is not None:
+        # two contacts in series (one per pad) make the plate-to-plate stiffness; each
+        # critically damped for the object's mass on it: c = 2·sqrt(k·m)
+        k = 2.0 * spec.fragile.stiffness_n_per_m
+        c_damp = 2.0 * float(np.sqrt(k * spec.mass_kg))
+        for link in links:
+            pb.changeDynamics(body, link, contactStiffness=k, contactDamping=c_damp, physicsClientId=c)
     if spec.compliant is not None:
         pb.changeDynamics(body, 0, maxJointVelocity=1e3, jointDamping=0.0, physicsClientId=c)
         pb.setJointMotorControl2(body, 0, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=c)

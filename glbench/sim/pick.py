@@ -7,21 +7,28 @@ the mechanism model gives the θ1 at which parallel pads meet it, the pre-shape 
 at the grasp centre (keeping the fingertips above the table); an enveloping grasp puts
 the proximal joints ``standoff_m`` above the centre with the hand fully open. The grip
 force is set from the object's nominal mass (2.5 × m·g over the two pads' friction,
-3–300 N) through the model's current for that force. Ground truth — contact forces,
-the object's height — is read for scoring only.
+3–300 N) through the model's current for that force: the current limit the motor
+stalls at, or — GL-Robot's way with a fragile object — the ceiling of a force-feedback
+close on its sensorless ``ms-lstm`` estimate. Before anything moves, the arm's joint
+torques for the object's mass at the top of the lift are checked against the arm's
+limits. Ground truth — contact forces, the object's pose — is read for scoring only;
+the lift is measured at the object's centre of mass, and its rotation in the grip
+reported.
 """
 
 from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from glbench.control import Controller, ForceFeedbackClose
 from glbench.description.gl_robot import FINGERS
 from glbench.driver import DriverCommand, DriverReading, MotorDriver
-from glbench.errors import InvalidSimulation
+from glbench.errors import InvalidSimulation, ParameterError
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.kinematics import parallel_joints, parallel_nut_position
 from glbench.mechanism.validation import parallel_theta1_range
@@ -30,7 +37,9 @@ from glbench.objects.grasp import closing_interval
 from glbench.objects.registry import ObjectSet, object_set
 from glbench.objects.spec import GraspSpec
 from glbench.robots.kinematics import ArmKinematics
+from glbench.sensing.base import Estimator, GraspSetup
 from glbench.sensing.model import theta1_for_gap
+from glbench.sensing.ms_lstm import MSLSTMEstimator
 from glbench.sim.agreement import current_for_force
 from glbench.sim.arm import ArmSim
 from glbench.sim.objects import load_object
@@ -39,7 +48,23 @@ from glbench.sim.settings import settings_for
 from glbench.sim.truth import TruthSample
 from glbench.sim.world import World
 
-__all__ = ["GraspPlan", "PickResult", "plan_grasp", "run_pick", "squeeze_n"]
+__all__ = [
+    "CONTROLLERS",
+    "Closing",
+    "GraspPlan",
+    "PickResult",
+    "gl_robot_force_feedback",
+    "plan_grasp",
+    "run_pick",
+    "squeeze_n",
+]
+
+CONTROLLERS = ("current-limit", "force-feedback")
+"""How :func:`run_pick` closes: the planner's current limit, or GL-Robot's force feedback."""
+
+Closing = Callable[[GraspSetup, float], tuple[Estimator, Controller]]
+"""Builds the estimator and controller of a close from the set-up (the planned width,
+the θ1 at the encoder's zero) and the set force [N]."""
 
 PRESHAPE_MARGIN_M = 0.012
 """Opening beyond the object's width on each side before closing."""
@@ -69,6 +94,11 @@ self-locking screw turns into grip force on impact, is (60/600)² = 1 % of that 
 600 rpm (at 600 rpm a 0.35 A close still reached 300–500 N)."""
 MIN_CURRENT_A = 0.35
 """Current floor: above the free-closing current (0.22 ± 0.036 A measured at 60 rpm)."""
+FRAGILE_SPEED_RPM = 30.0
+"""A fragile object's last millimetre, under force feedback: the estimator sees the
+contact some 15 ms late (its filters), and the squeeze builds meanwhile with the pads'
+speed. On the egg (seeds 0–3) the peak squeeze was 24.9–25.5 N at 60 rpm and
+21.4–22.4 N at 30 rpm, against a 30 N crush force."""
 LIFT_M = 0.10
 HOLD_S = 1.0
 SHAKE_STEP_M = 0.002
@@ -137,9 +167,11 @@ class PickResult:
     Attributes:
         name: the object.
         grasp: the grasp's name.
-        outcome: ``lifted`` or a named failure (``no_contact``, ``slipped_in_lift``,
+        outcome: ``lifted`` or a named failure (``arm_overload``, ``no_contact``, ``slipped_in_lift``,
             ``dropped_in_hold``, ``dropped_in_shake``, ``crushed``, ``invalid_simulation``).
-        lifted_m: how far the object rose.
+        lifted_m: how far the object's centre of mass rose (an object that turns in the
+            grip about its centre of mass is still lifted; :attr:`rotation_rad` says how
+            far it turned).
         peak_squeeze_n: the largest squeeze force over the whole trial (averaged over
             :data:`SQUEEZE_WINDOW_S`) — the larger of the two fingers' total normal
             forces, the load between a compression tester's plates, which the fragile
@@ -149,6 +181,8 @@ class PickResult:
         plan: the plan that was executed.
         detail: what broke, for an invalid simulation.
         shake_excursion_m: how far the object swung sideways in the shake (0 without one).
+        rotation_rad: how far the object turned from the end of the close to the end of
+            the trial (the hand does not turn: this is its rotation in the grip) [rad].
     """
 
     name: str
@@ -161,6 +195,25 @@ class PickResult:
     plan: GraspPlan
     detail: str = ""
     shake_excursion_m: float = 0.0
+    rotation_rad: float = 0.0
+
+
+def gl_robot_force_feedback(ceiling_a: float, speed_rpm: float = FRAGILE_SPEED_RPM) -> Closing:
+    """GL-Robot's own sensorless force feedback (how it takes a fragile object): the
+    ``ms-lstm`` estimator's force stops the close at the set force, at ``speed_rpm``,
+    under a ``ceiling_a`` current limit should the estimate come late.
+    """
+
+    def closing(setup: GraspSetup, force_n: float) -> tuple[Estimator, Controller]:
+        return MSLSTMEstimator(setup), ForceFeedbackClose(force_n, speed_rpm, ceiling_a)
+
+    return closing
+
+
+def _angle_between(q0: tuple[float, ...], q1: tuple[float, ...]) -> float:
+    """The rotation angle [rad] between two orientations (quaternions, xyzw)."""
+    dot = abs(float(np.dot(q0, q1)))
+    return 2.0 * math.acos(min(1.0, dot))
 
 
 def squeeze_n(truth: TruthSample) -> float:
@@ -196,6 +249,44 @@ class _Trial:
             self.tick(command)
 
 
+class _Grip:
+    """The close and the grip after it: the plan's constant current-limit command, or a
+    closing's controller stepped on its estimator's reading of every tick.
+    """
+
+    def __init__(self, plan: GraspPlan, closing: Closing | None) -> None:
+        self.command = DriverCommand(speed_rpm=SPEED_RPM, current_limit_a=plan.current_limit_a)
+        self.parts: tuple[Estimator, Controller] | None = None
+        if closing is not None:
+            # still for the first tick: the controller commands from the first reading on
+            self.command = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
+            setup = GraspSetup(plan.width_m, start_theta1_rad=plan.theta1_open_rad)
+            self.parts = closing(setup, plan.force_n)
+
+    def tick(self, trial: _Trial) -> DriverReading:
+        reading = trial.tick(self.command)
+        if self.parts is not None:
+            estimator, controller = self.parts
+            self.command = controller.step(reading, estimator.update(reading))
+        return reading
+
+    def run(self, trial: _Trial, duration_s: float) -> None:
+        for _ in range(round(duration_s / trial.rig.world.settings.timestep_s)):
+            self.tick(trial)
+
+
+def _arm_overload(kin: ArmKinematics, tcp_m: np.ndarray, yaw_rad: float, mass_kg: float) -> str:
+    """What overloads the arm holding ``mass_kg`` at ``tcp_m`` pointing down ('' if nothing)."""
+    q = kin.ik(kin.pointing_down(tcp_m, yaw_rad), np.array(kin.spec.home_rad))
+    torques = np.abs(kin.payload_torques(q, mass_kg))
+    over = [
+        f"{joint} needs {tau:.1f} N·m (limit {limit:.1f})"
+        for joint, tau, limit in zip(kin.spec.joints, torques, kin.effort_limits, strict=True)
+        if tau > limit
+    ]
+    return "; ".join(over)
+
+
 def run_pick(
     name: str,
     grasp_name: str | None = None,
@@ -209,22 +300,51 @@ def run_pick(
     hold_s: float = HOLD_S,
     shake_m: float = 0.0,
     shake_cycles: int = 2,
+    controller: str | None = None,
 ) -> PickResult:
     """Pick object ``name`` from the table with grasp ``grasp_name`` (default: its
     first), lift it ``lift_m``, hold it ``hold_s``, then (if ``shake_m`` > 0) shake it
     ``shake_cycles`` times ±``shake_m`` sideways (across the closing direction).
+
+    ``controller`` closes the last millimetres and grips through the lift:
+    ``current-limit`` — the planner's current limit (the model's current for the plan's
+    force) at :data:`SPEED_RPM`, the motor stalling there; ``force-feedback`` —
+    GL-Robot's sensorless force feedback (:func:`gl_robot_force_feedback`, at
+    :data:`FRAGILE_SPEED_RPM` for a fragile object), under the same current limit.
+    Without one, a fragile object gets force feedback and any other the current limit.
+
+    Before anything moves, the arm's joint torques holding the object's nominal mass at
+    the top of the lift are checked against the arm's limits: an object the arm cannot
+    carry is ``arm_overload``, with the joint named in ``detail``.
+
+    Raises:
+        ParameterError: for an unknown grasp name or controller.
     """
     objs = objects or object_set()
     spec = objs.spec(name)
-    grasp = spec.grasps[0] if grasp_name is None else next(g for g in spec.grasps if g.name == grasp_name)
+    grasps = {g.name: g for g in spec.grasps}
+    if grasp_name is not None and grasp_name not in grasps:
+        raise ParameterError("grasp", f"{name!r} has no grasp {grasp_name!r} (its grasps: {', '.join(grasps)})")
+    grasp = spec.grasps[0] if grasp_name is None else grasps[grasp_name]
+    if controller is None:
+        controller = "current-limit" if spec.fragile is None else "force-feedback"
+    if controller not in CONTROLLERS:
+        raise ParameterError("controller", f"must be one of {', '.join(CONTROLLERS)}, got {controller!r}")
     plan = plan_grasp(objs, name, grasp, params)
+    closing = None
+    if controller == "force-feedback":
+        speed = FRAGILE_SPEED_RPM if spec.fragile is not None else SPEED_RPM
+        closing = gl_robot_force_feedback(plan.current_limit_a, speed)
+    kin = ArmKinematics(arm, fidelity=fidelity)
+    tcp = np.asarray(plan.tcp_m)
+    overload = _arm_overload(kin, tcp + np.array([0.0, 0.0, lift_m]), plan.yaw_rad, spec.mass_kg)
+    if overload:
+        return PickResult(name, grasp.name, "arm_overload", 0.0, 0.0, 0.0, "none", plan, overload)
     world = World(settings_for(fidelity), seed=seed)
     dt = world.settings.timestep_s
     lifted = 0.0
     trial: _Trial | None = None
     try:
-        kin = ArmKinematics(arm, fidelity=fidelity)
-        tcp = np.asarray(plan.tcp_m)
         above = kin.ik(kin.pointing_down(tcp + np.array([0.0, 0.0, 0.12]), plan.yaw_rad), np.array(kin.spec.home_rad))
         t2, t3 = parallel_joints(params, plan.theta1_open_rad)
         sim = ArmSim(world, kin, above, params, hand_theta=(plan.theta1_open_rad, float(t2), float(t3)))
@@ -233,7 +353,7 @@ def run_pick(
         trial = _Trial(rig)
         hold = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
         trial.run(hold, 0.3)
-        start_z = obj.frame_pose()[0][2]
+        start_z = obj.com_m()[2]
         for q in kin.straight_line(above, tcp, step_m=0.005):
             sim.command(q)
             trial.run(hold, 0.01)
@@ -247,37 +367,39 @@ def run_pick(
             trial.run(
                 DriverCommand(speed_rpm=FAST_RPM, current_limit_a=FAST_CURRENT_A, target_position_rad=target), 1.0
             )
-        close = DriverCommand(speed_rpm=SPEED_RPM, current_limit_a=plan.current_limit_a)
+        grip = _Grip(plan, closing)
         quiet = 0
         for _ in range(round(6.0 / dt)):
-            reading = trial.tick(close)
+            reading = grip.tick(trial)
             touching = rig.truth().total_normal_n() > 0.0
             quiet = quiet + 1 if (touching and abs(reading.velocity_rad_s) < 1.0) else 0
             if quiet * dt > 0.3:
                 break
         if rig.truth().total_normal_n() <= 0.0:
             return PickResult(name, grasp.name, "no_contact", 0.0, trial.peak_n, 0.0, "none", plan)
+        grasped_q = obj.frame_pose()[1]
         for q in kin.straight_line(sim.joint_positions(), tcp + np.array([0.0, 0.0, lift_m]), step_m=0.002):
             sim.command(q)
-            trial.run(close, 0.01)
-        lifted_after_lift = obj.frame_pose()[0][2] - start_z
-        trial.run(close, hold_s)
-        lifted_after_hold = obj.frame_pose()[0][2] - start_z
+            grip.run(trial, 0.01)
+        lifted_after_lift = obj.com_m()[2] - start_z
+        grip.run(trial, hold_s)
+        lifted_after_hold = obj.com_m()[2] - start_z
         excursion = 0.0
         if shake_m > 0.0:
             top = tcp + np.array([0.0, 0.0, lift_m])
             # across the closing direction: the hand's y axis after the yaw
             side = np.array([-math.sin(plan.yaw_rad), math.cos(plan.yaw_rad), 0.0])
-            centre = np.asarray(obj.frame_pose()[0])
+            centre = np.asarray(obj.com_m())
             for target in [top + sign * shake_m * side for _ in range(shake_cycles) for sign in (1.0, -1.0)] + [top]:
                 for q in kin.straight_line(sim.joint_positions(), target, step_m=SHAKE_STEP_M):
                     sim.command(q)
-                    trial.run(close, 0.01)
-                    moved = float(np.dot(np.asarray(obj.frame_pose()[0]) - centre, side))
+                    grip.run(trial, 0.01)
+                    moved = float(np.dot(np.asarray(obj.com_m()) - centre, side))
                     excursion = max(excursion, abs(moved))
-            trial.run(close, 0.3)
+            grip.run(trial, 0.3)
         truth = rig.truth()
-        lifted = obj.frame_pose()[0][2] - start_z
+        lifted = obj.com_m()[2] - start_z
+        rotation = _angle_between(grasped_q, obj.frame_pose()[1])
         if spec.fragile is not None and trial.peak_n > spec.fragile.crush_force_n:
             outcome = "crushed"
         elif lifted_after_lift < 0.9 * lift_m:
@@ -290,7 +412,7 @@ def run_pick(
             outcome = "lifted"
         return PickResult(
             name, grasp.name, outcome, float(lifted), trial.peak_n, squeeze_n(truth), truth.mode("r"), plan,
-            shake_excursion_m=excursion,
+            shake_excursion_m=excursion, rotation_rad=rotation,
         )  # fmt: skip
     except InvalidSimulation as e:
         peak = trial.peak_n if trial is not None else 0.0

@@ -59,9 +59,11 @@ class PickLift:
             out["objects"] = list(names)
         return out
 
-    ENTRIES = ("gl-robot/model/current-limit",)
-    """The pick planner sets GL-Robot's current from the model at the planned grasp
-    width; baseline grippers are not mounted on the arm yet."""
+    ENTRIES = ("gl-robot/model/current-limit", "gl-robot/ms-lstm/force-feedback")
+    """GL-Robot's two ways to close in the pick (:func:`glbench.sim.pick.run_pick`): the
+    planner's current limit (the model's current for the plan's force at the planned
+    width), or force feedback on ``ms-lstm`` under that current. Baseline grippers are
+    not mounted on the arm yet."""
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
         """One point per object and canonical grasp (for the supported entry)."""
@@ -94,6 +96,7 @@ class PickLift:
             hold_s=params["hold_s"],
             shake_m=params["shake_m"],
             shake_cycles=params["shake_cycles"],
+            controller=entry.controller,
         )
         outcome = "success" if r.outcome == "lifted" else r.outcome
         figures: dict[str, float | str | None] = {
@@ -102,6 +105,7 @@ class PickLift:
             "hold_squeeze_n": r.hold_squeeze_n,
             "mode": r.mode,
             "shake_excursion_m": r.shake_excursion_m,
+            "rotation_rad": r.rotation_rad,
             "expected_to_lift": "yes" if expect else "no",
         }
         if r.detail:
