@@ -179,7 +179,8 @@ class PickResult:
         hold_squeeze_n: the squeeze force at the end of the hold.
         mode: the grasp mode at the end (right finger).
         plan: the plan that was executed.
-        detail: what broke, for an invalid simulation.
+        detail: what broke, for an invalid simulation; the joints over their limits, for
+            an arm overload.
         shake_excursion_m: how far the object swung sideways in the shake (0 without one).
         rotation_rad: how far the object turned from the end of the close to the end of
             the trial (the hand does not turn: this is its rotation in the grip) [rad].
