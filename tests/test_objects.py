@@ -268,3 +268,23 @@ def test_a_fragile_shell_gets_its_stiffness_as_contact_stiffness():
         assert pb.getDynamicsInfo(rigid.body, -1, physicsClientId=world.client)[9] < 0.0  # solver default
     finally:
         world.close()
+
+
+def test_a_tracked_material_point_moves_with_the_object_and_the_table_contact_is_seen():
+    world = World(settings_for("transmission"))
+    try:
+        obj = load_object(world, OBJECTS, "rubiks_cube")
+        for _ in range(400):
+            world.step()
+        assert obj.on_table()
+        corner = obj.tracker((0.0285, 0.0285, 0.057))  # the top corner at +x, +y
+        turned = pb.getQuaternionFromEuler([0.0, 0.0, math.pi / 2])
+        pb.resetBasePositionAndOrientation(obj.body, [0.0, 0.0, 0.3], turned, physicsClientId=world.client)
+        world.step()  # contacts are found in a step
+        # turned 90° about z and raised: the corner went to (−y, +x) of the centre, and up
+        x, y, z = corner()
+        com = obj.com_m()
+        assert (x - com[0], y - com[1]) == (pytest.approx(-0.0285, abs=1e-4), pytest.approx(0.0285, abs=1e-4))
+        assert z > 0.3 and not obj.on_table()
+    finally:
+        world.close()

@@ -9,6 +9,7 @@ frame (position and principal-axes orientation, :meth:`SimObject.frame_pose`). Q
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,6 +61,29 @@ class SimObject:
         inv = pb.invertTransform(info[3], info[4])
         pos, q = pb.multiplyTransforms(com, orn, inv[0], inv[1])
         return (pos[0], pos[1], pos[2]), (q[0], q[1], q[2], q[3])
+
+    def tracker(self, point_m: tuple[float, float, float]) -> Callable[[], tuple[float, float, float]]:
+        """Where the material point now at ``point_m`` (world) is as the object moves
+        (a function returning its world position [m]).
+        """
+        c = self.world.client
+        pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        inv_pos, inv_orn = pb.invertTransform(pos, orn)
+        local = pb.multiplyTransforms(inv_pos, inv_orn, point_m, (0.0, 0.0, 0.0, 1.0))[0]
+
+        def where() -> tuple[float, float, float]:
+            p, q = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+            x = pb.multiplyTransforms(p, q, local, (0.0, 0.0, 0.0, 1.0))[0]
+            return (x[0], x[1], x[2])
+
+        return where
+
+    def on_table(self) -> bool:
+        """Whether the object touches the table now."""
+        table = self.world.table_id
+        return table is not None and bool(
+            pb.getContactPoints(bodyA=self.body, bodyB=table, physicsClientId=self.world.client)
+        )
 
     def com_m(self) -> tuple[float, float, float]:
         """The base's centre of mass in the world [m] (the whole object's, but for the

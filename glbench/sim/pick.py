@@ -11,9 +11,9 @@ force is set from the object's nominal mass (2.5 × m·g over the two pads' fric
 stalls at, or — GL-Robot's way with a fragile object — the ceiling of a force-feedback
 close on its sensorless ``ms-lstm`` estimate. Before anything moves, the arm's joint
 torques for the object's mass at the top of the lift are checked against the arm's
-limits. Ground truth — contact forces, the object's pose — is read for scoring only;
-the lift is measured at the object's centre of mass, and its rotation in the grip
-reported.
+limits. Ground truth — contact forces, the object's pose — is read for scoring only:
+the lift is measured where the hand holds the object, which must be off the table, and
+its rotation in the grip is reported.
 """
 
 from __future__ import annotations
@@ -100,6 +100,10 @@ contact some 15 ms late (its filters), and the squeeze builds meanwhile with the
 speed. On the egg (seeds 0–3) the peak squeeze was 24.9–25.5 N at 60 rpm and
 21.4–22.4 N at 30 rpm, against a 30 N crush force."""
 LIFT_M = 0.10
+LIFT_STEP_M = 0.002
+"""The lift's waypoints, 2 mm apart and 10 ms each: 0.2 m/s. (A quarter of that turned
+the hammer and the adjustable wrench in the grip as far: the turning is not the lift's
+start and stop.)"""
 HOLD_S = 1.0
 SHAKE_STEP_M = 0.002
 """The shake's waypoints, 2 mm apart and 10 ms each: the hand moves at 0.2 m/s and turns
@@ -108,7 +112,10 @@ back within a step — a brisk shake, a few m/s² at the reversals."""
 
 @dataclass(frozen=True)
 class GraspPlan:
-    """A hand pose and closing set-points for one grasp (world frame, object at the origin)."""
+    """A hand pose and closing set-points for one grasp (world frame, object at the origin);
+    ``held_m`` is where the hand will hold the object: the distal pads' midpoint of a
+    parallel grasp, the enveloped section's centre.
+    """
 
     tcp_m: tuple[float, float, float]
     yaw_rad: float
@@ -117,6 +124,7 @@ class GraspPlan:
     width_m: float
     force_n: float
     current_limit_a: float
+    held_m: tuple[float, float, float]
 
 
 def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotParams = DEFAULT_PARAMS) -> GraspPlan:
@@ -143,12 +151,14 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
     width = b - a
     d = np.array([math.cos(grasp.yaw_rad), math.sin(grasp.yaw_rad), 0.0])
     centre = np.asarray(grasp.center_m, dtype=float) + 0.5 * (a + b) * d
+    held = (float(centre[0]), float(centre[1]), float(centre[2]))
     if grasp.mode == "enveloping":
         assert grasp.standoff_m is not None
         tcp_z = centre[2] + grasp.standoff_m - reach
         t_open, t_contact = lo_t1, None
         current = current_for_force(50.0, force, params)
     else:
+        held = (held[0], held[1], pad_z)
         t_contact = theta1_for_gap(params, width)
         t_open = theta1_for_gap(params, width + 2.0 * PRESHAPE_MARGIN_M)
         tcp_z = pad_z - params.l1_m * (1.0 - math.sin(t_contact))
@@ -156,8 +166,9 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
     # the fingers must still close: the free-closing current is 0.22 ± 0.04 A at 60 rpm
     current = max(current, MIN_CURRENT_A)
     return GraspPlan(
-        (float(centre[0]), float(centre[1]), float(tcp_z)), grasp.yaw_rad, t_open, t_contact, width, force, current
-    )
+        (float(centre[0]), float(centre[1]), float(tcp_z)), grasp.yaw_rad, t_open, t_contact, width, force, current,
+        held,
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -169,9 +180,11 @@ class PickResult:
         grasp: the grasp's name.
         outcome: ``lifted`` or a named failure (``arm_overload``, ``no_contact``, ``slipped_in_lift``,
             ``dropped_in_hold``, ``dropped_in_shake``, ``crushed``, ``invalid_simulation``).
-        lifted_m: how far the object's centre of mass rose (an object that turns in the
-            grip about its centre of mass is still lifted; :attr:`rotation_rad` says how
-            far it turned).
+        lifted_m: how far the object rose where the hand holds it (the material point at
+            the plan's ``held_m`` when the close ended): an object that turns in the grip
+            about where it is held is still lifted — :attr:`rotation_rad` says how far it
+            turned, :attr:`com_rise_m` how far its centre of mass rose. A lift counts
+            when this point rose 90 % of the lift and the object is off the table.
         peak_squeeze_n: the largest squeeze force over the whole trial (averaged over
             :data:`SQUEEZE_WINDOW_S`) — the larger of the two fingers' total normal
             forces, the load between a compression tester's plates, which the fragile
@@ -184,6 +197,7 @@ class PickResult:
         shake_excursion_m: how far the object swung sideways in the shake (0 without one).
         rotation_rad: how far the object turned from the end of the close to the end of
             the trial (the hand does not turn: this is its rotation in the grip) [rad].
+        com_rise_m: how far the object's centre of mass rose from rest.
     """
 
     name: str
@@ -197,6 +211,7 @@ class PickResult:
     detail: str = ""
     shake_excursion_m: float = 0.0
     rotation_rad: float = 0.0
+    com_rise_m: float = 0.0
 
 
 def gl_robot_force_feedback(ceiling_a: float, speed_rpm: float = FRAGILE_SPEED_RPM) -> Closing:
@@ -379,41 +394,48 @@ def run_pick(
         if rig.truth().total_normal_n() <= 0.0:
             return PickResult(name, grasp.name, "no_contact", 0.0, trial.peak_n, 0.0, "none", plan)
         grasped_q = obj.frame_pose()[1]
-        for q in kin.straight_line(sim.joint_positions(), tcp + np.array([0.0, 0.0, lift_m]), step_m=0.002):
+        held = obj.tracker(plan.held_m)
+        held_z0 = held()[2]
+
+        def still_held() -> bool:  # it rose where the hand holds it, and left the table
+            return held()[2] - held_z0 >= 0.9 * lift_m and not obj.on_table()
+
+        for q in kin.straight_line(sim.joint_positions(), tcp + np.array([0.0, 0.0, lift_m]), step_m=LIFT_STEP_M):
             sim.command(q)
             grip.run(trial, 0.01)
-        lifted_after_lift = obj.com_m()[2] - start_z
+        held_after_lift = still_held()
         grip.run(trial, hold_s)
-        lifted_after_hold = obj.com_m()[2] - start_z
+        held_after_hold = still_held()
         excursion = 0.0
         if shake_m > 0.0:
             top = tcp + np.array([0.0, 0.0, lift_m])
             # across the closing direction: the hand's y axis after the yaw
             side = np.array([-math.sin(plan.yaw_rad), math.cos(plan.yaw_rad), 0.0])
-            centre = np.asarray(obj.com_m())
+            centre = np.asarray(held())
             for target in [top + sign * shake_m * side for _ in range(shake_cycles) for sign in (1.0, -1.0)] + [top]:
                 for q in kin.straight_line(sim.joint_positions(), target, step_m=SHAKE_STEP_M):
                     sim.command(q)
                     grip.run(trial, 0.01)
-                    moved = float(np.dot(np.asarray(obj.com_m()) - centre, side))
+                    moved = float(np.dot(np.asarray(held()) - centre, side))
                     excursion = max(excursion, abs(moved))
             grip.run(trial, 0.3)
         truth = rig.truth()
-        lifted = obj.com_m()[2] - start_z
+        lifted = held()[2] - held_z0
+        com_rise = obj.com_m()[2] - start_z
         rotation = _angle_between(grasped_q, obj.frame_pose()[1])
         if spec.fragile is not None and trial.peak_n > spec.fragile.crush_force_n:
             outcome = "crushed"
-        elif lifted_after_lift < 0.9 * lift_m:
+        elif not held_after_lift:
             outcome = "slipped_in_lift"
-        elif lifted_after_hold < 0.9 * lift_m:
+        elif not held_after_hold:
             outcome = "dropped_in_hold"
-        elif lifted < 0.9 * lift_m:
+        elif not still_held():
             outcome = "dropped_in_shake"
         else:
             outcome = "lifted"
         return PickResult(
             name, grasp.name, outcome, float(lifted), trial.peak_n, squeeze_n(truth), truth.mode("r"), plan,
-            shake_excursion_m=excursion, rotation_rad=rotation,
+            shake_excursion_m=excursion, rotation_rad=rotation, com_rise_m=com_rise,
         )  # fmt: skip
     except InvalidSimulation as e:
         peak = trial.peak_n if trial is not None else 0.0

@@ -106,6 +106,7 @@ class PickLift:
             "mode": r.mode,
             "shake_excursion_m": r.shake_excursion_m,
             "rotation_rad": r.rotation_rad,
+            "com_rise_m": r.com_rise_m,
             "expected_to_lift": "yes" if expect else "no",
         }
         if r.detail:
