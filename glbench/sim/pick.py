@@ -178,8 +178,9 @@ class PickResult:
     Attributes:
         name: the object.
         grasp: the grasp's name.
-        outcome: ``lifted`` or a named failure (``arm_overload``, ``no_contact``, ``slipped_in_lift``,
-            ``dropped_in_hold``, ``dropped_in_shake``, ``crushed``, ``invalid_simulation``).
+        outcome: ``lifted`` or a named failure (``arm_overload``, ``no_contact``,
+            ``slipped_in_lift``, ``dropped_in_hold``, ``dropped_in_shake``, ``crushed``,
+            ``invalid_simulation``).
         lifted_m: how far the object rose where the hand holds it (the material point at
             the plan's ``held_m`` when the close ended): an object that turns in the grip
             about where it is held is still lifted — :attr:`rotation_rad` says how far it

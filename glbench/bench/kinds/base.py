@@ -5,9 +5,9 @@ Each kind validates its own ``params`` (unknown keys rejected, ranges stated), e
 them into parameter points for an entry (plain dicts, the trial's identity together with
 the task, the entry and the repeat; none if the kind does not run that entry), and runs
 one trial at a point with a seed, returning an outcome and its figures (from ground
-truth). Outcomes: ``success`` or a named failure (``arm_overload``, ``no_contact``, ``slipped_in_lift``,
-``dropped_in_hold``, ``dropped_in_shake``, ``crushed``, ``out_of_range``, ``not_held``,
-``out_of_band``, ``invalid_simulation``).
+truth). Outcomes: ``success`` or a named failure (``arm_overload``, ``no_contact``,
+``slipped_in_lift``, ``dropped_in_hold``, ``dropped_in_shake``, ``crushed``,
+``out_of_range``, ``not_held``, ``out_of_band``, ``invalid_simulation``).
 """
 
 from __future__ import annotations
