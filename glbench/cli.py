@@ -538,12 +538,12 @@ def _build_parser() -> argparse.ArgumentParser:
         default="paper",
         help="the LSTM's features: the paper's current and its derivative (default), or those and the motor speed",
     )
-    tr.set_defaults(func=_cmd_sensing_train)
     tr.add_argument(
         "--share-compensation",
         action="store_true",
         help="train the LSTM also on half the compensation set (its speeds); fit the compensation on the other half",
     )
+    tr.set_defaults(func=_cmd_sensing_train)
     ev = ssub.add_parser("evaluate", help="the switch angle errors of a model on a dataset, by speed and overall")
     ev.add_argument("dataset", help="a dataset (.npz from `glbench sensing dataset`)")
     ev.add_argument("--model", default=None, help="the model file (default: the shipped one)")

@@ -107,12 +107,7 @@ class CylinderDynamometer:
         """The unquantised normal force [N] of each phalanx of ``finger`` on the
         cylinder, in :data:`~glbench.mechanism.params.PHALANX_NAMES` order.
         """
-        c = self.world.client
-        points = (
-            pb.getContactPoints(bodyA=self.robot_body, bodyB=self.body, linkIndexA=link, physicsClientId=c)
-            for link in self.links[finger]
-        )
-        return tuple(sum(float(cp[9]) for cp in cps) for cps in points)
+        return tuple(contact_normal_sum_n(self.world, self.robot_body, self.body, link) for link in self.links[finger])
 
     def true_force_n(self) -> float:
         """A finger's phalanges summed, the mean of the two fingers [N] (unquantised)."""
@@ -246,6 +241,10 @@ class Dynamometer:
         return self.slip_force_n is not None
 
 
-def contact_normal_sum_n(world: World, body_a: int, body_b: int) -> float:
-    """Total normal force [N] between two bodies (ground truth for the tests)."""
-    return float(sum(cp[9] for cp in pb.getContactPoints(bodyA=body_a, bodyB=body_b, physicsClientId=world.client)))
+def contact_normal_sum_n(world: World, body_a: int, body_b: int, link_a: int | None = None) -> float:
+    """Total normal force [N] between two bodies, or between link ``link_a`` of
+    ``body_a`` and ``body_b`` (ground truth).
+    """
+    link = {} if link_a is None else {"linkIndexA": link_a}
+    points = pb.getContactPoints(bodyA=body_a, bodyB=body_b, physicsClientId=world.client, **link)
+    return float(sum(cp[9] for cp in points))

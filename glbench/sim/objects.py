@@ -9,6 +9,7 @@ frame (position and principal-axes orientation, :meth:`SimObject.frame_pose`). Q
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -139,6 +140,7 @@ def load_object(
         physicsClientId=c,
     )
     links = (-1, *range(pb.getNumJoints(body, physicsClientId=c)))
+    shell = spec.fragile.stiffness_n_per_m if spec.fragile is not None else None
     for link in links:
         pb.changeDynamics(
             body,
@@ -150,13 +152,13 @@ def load_object(
             physicsClientId=c,
         )
         pb.changeDynamics(body, link, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
-    if spec.fragile is not None and spec.fragile.stiffness_n_per_m is not None:
-        # two contacts in series (one per pad) make the plate-to-plate stiffness; each
-        # critically damped for the object's mass on it: c = 2·sqrt(k·m)
-        k = 2.0 * spec.fragile.stiffness_n_per_m
-        c_damp = 2.0 * float(np.sqrt(k * spec.mass_kg))
-        for link in links:
-            pb.changeDynamics(body, link, contactStiffness=k, contactDamping=c_damp, physicsClientId=c)
+        if shell is not None:
+            # two contacts in series (one per pad) make the plate-to-plate stiffness; each
+            # critically damped for the object's mass on it: c = 2·sqrt(k·m)
+            k = 2.0 * shell
+            pb.changeDynamics(
+                body, link, contactStiffness=k, contactDamping=2.0 * math.sqrt(k * spec.mass_kg), physicsClientId=c
+            )
     if spec.compliant is not None:
         pb.changeDynamics(body, 0, maxJointVelocity=1e3, jointDamping=0.0, physicsClientId=c)
         pb.setJointMotorControl2(body, 0, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=c)

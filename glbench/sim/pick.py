@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -50,10 +49,8 @@ from glbench.sim.world import World
 
 __all__ = [
     "CONTROLLERS",
-    "Closing",
     "GraspPlan",
     "PickResult",
-    "gl_robot_force_feedback",
     "plan_grasp",
     "run_pick",
     "squeeze_n",
@@ -61,10 +58,6 @@ __all__ = [
 
 CONTROLLERS = ("current-limit", "force-feedback")
 """How :func:`run_pick` closes: the planner's current limit, or GL-Robot's force feedback."""
-
-Closing = Callable[[GraspSetup, float], tuple[Estimator, Controller]]
-"""Builds the estimator and controller of a close from the set-up (the planned width,
-the θ1 at the encoder's zero) and the set force [N]."""
 
 PRESHAPE_MARGIN_M = 0.012
 """Opening beyond the object's width on each side before closing."""
@@ -215,18 +208,6 @@ class PickResult:
     com_rise_m: float = 0.0
 
 
-def gl_robot_force_feedback(ceiling_a: float, speed_rpm: float = FRAGILE_SPEED_RPM) -> Closing:
-    """GL-Robot's own sensorless force feedback (how it takes a fragile object): the
-    ``ms-lstm`` estimator's force stops the close at the set force, at ``speed_rpm``,
-    under a ``ceiling_a`` current limit should the estimate come late.
-    """
-
-    def closing(setup: GraspSetup, force_n: float) -> tuple[Estimator, Controller]:
-        return MSLSTMEstimator(setup), ForceFeedbackClose(force_n, speed_rpm, ceiling_a)
-
-    return closing
-
-
 def _angle_between(q0: tuple[float, ...], q1: tuple[float, ...]) -> float:
     """The rotation angle [rad] between two orientations (quaternions, xyzw)."""
     dot = abs(float(np.dot(q0, q1)))
@@ -261,34 +242,41 @@ class _Trial:
         self.peak_n = max(self.peak_n, sum(self._window) / self._window.maxlen)  # type: ignore[operator]
         return reading
 
+    def steps(self, duration_s: float) -> range:
+        """The control ticks in ``duration_s``."""
+        return range(round(duration_s / self.rig.world.settings.timestep_s))
+
     def run(self, command: DriverCommand, duration_s: float) -> None:
-        for _ in range(round(duration_s / self.rig.world.settings.timestep_s)):
+        for _ in self.steps(duration_s):
             self.tick(command)
 
 
 class _Grip:
-    """The close and the grip after it: the plan's constant current-limit command, or a
-    closing's controller stepped on its estimator's reading of every tick.
+    """The close and the grip after it: the plan's constant current-limit command at
+    :data:`SPEED_RPM`, or — given ``feedback_rpm`` — GL-Robot's sensorless force
+    feedback: the ``ms-lstm`` estimate of every reading stops a close at
+    ``feedback_rpm`` at the plan's force, under the plan's current should it come late.
     """
 
-    def __init__(self, plan: GraspPlan, closing: Closing | None) -> None:
+    def __init__(self, plan: GraspPlan, feedback_rpm: float | None) -> None:
         self.command = DriverCommand(speed_rpm=SPEED_RPM, current_limit_a=plan.current_limit_a)
-        self.parts: tuple[Estimator, Controller] | None = None
-        if closing is not None:
+        self.feedback: tuple[Estimator, Controller] | None = None
+        if feedback_rpm is not None:
             # still for the first tick: the controller commands from the first reading on
             self.command = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
             setup = GraspSetup(plan.width_m, start_theta1_rad=plan.theta1_open_rad)
-            self.parts = closing(setup, plan.force_n)
+            close = ForceFeedbackClose(plan.force_n, feedback_rpm, plan.current_limit_a)
+            self.feedback = (MSLSTMEstimator(setup), close)
 
     def tick(self, trial: _Trial) -> DriverReading:
         reading = trial.tick(self.command)
-        if self.parts is not None:
-            estimator, controller = self.parts
+        if self.feedback is not None:
+            estimator, controller = self.feedback
             self.command = controller.step(reading, estimator.update(reading))
         return reading
 
     def run(self, trial: _Trial, duration_s: float) -> None:
-        for _ in range(round(duration_s / trial.rig.world.settings.timestep_s)):
+        for _ in trial.steps(duration_s):
             self.tick(trial)
 
 
@@ -326,8 +314,9 @@ def run_pick(
     ``controller`` closes the last millimetres and grips through the lift:
     ``current-limit`` — the planner's current limit (the model's current for the plan's
     force) at :data:`SPEED_RPM`, the motor stalling there; ``force-feedback`` —
-    GL-Robot's sensorless force feedback (:func:`gl_robot_force_feedback`, at
-    :data:`FRAGILE_SPEED_RPM` for a fragile object), under the same current limit.
+    GL-Robot's sensorless force feedback (the ``ms-lstm`` estimate stops the close at
+    the plan's force; at :data:`FRAGILE_SPEED_RPM` for a fragile object, else
+    :data:`SPEED_RPM`), under the same current limit.
     Without one, a fragile object gets force feedback and any other the current limit.
 
     Before anything moves, the arm's joint torques holding the object's nominal mass at
@@ -348,10 +337,9 @@ def run_pick(
     if controller not in CONTROLLERS:
         raise ParameterError("controller", f"must be one of {', '.join(CONTROLLERS)}, got {controller!r}")
     plan = plan_grasp(objs, name, grasp, params)
-    closing = None
+    feedback_rpm = None
     if controller == "force-feedback":
-        speed = FRAGILE_SPEED_RPM if spec.fragile is not None else SPEED_RPM
-        closing = gl_robot_force_feedback(plan.current_limit_a, speed)
+        feedback_rpm = FRAGILE_SPEED_RPM if spec.fragile is not None else SPEED_RPM
     kin = ArmKinematics(arm, fidelity=fidelity)
     tcp = np.asarray(plan.tcp_m)
     overload = _arm_overload(kin, tcp + np.array([0.0, 0.0, lift_m]), plan.yaw_rad, spec.mass_kg)
@@ -384,7 +372,7 @@ def run_pick(
             trial.run(
                 DriverCommand(speed_rpm=FAST_RPM, current_limit_a=FAST_CURRENT_A, target_position_rad=target), 1.0
             )
-        grip = _Grip(plan, closing)
+        grip = _Grip(plan, feedback_rpm)
         quiet = 0
         for _ in range(round(6.0 / dt)):
             reading = grip.tick(trial)
