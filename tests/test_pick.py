@@ -6,17 +6,33 @@ import pytest
 
 from glbench.errors import ParameterError
 from glbench.objects import object_set
-from glbench.sim.pick import run_pick
+from glbench.sim.pick import grip_force_n, plan_grasp, run_pick
 
 OBJECTS = object_set()
 
 
-@pytest.mark.parametrize("name", ["coin", "banana", "cylinder_switch_30deg"])
+@pytest.mark.parametrize("name", ["coin", "banana", "cylinder_switch_30deg", "hammer", "adjustable_wrench"])
 def test_gl_robot_lifts_objects_from_their_canonical_grasp(name):
     r = run_pick(name)
     assert r.outcome == "lifted", r
     assert r.lifted_m > 0.09
     assert r.rotation_rad < 0.1  # these stay put in the grip (< 6°)
+
+
+def test_the_grip_force_carries_the_weight_and_its_moment():
+    """N = 2.5 · m·g/(2μ) · (1 + 2·|d∥|/w + |d⊥|/r), r the pads' 5 mm torsion radius."""
+    weight_rule = 2.5 * 1.0 * 9.81 / (2.0 * 0.5)
+    assert grip_force_n(1.0, 0.5, 0.02) == pytest.approx(weight_rule)
+    assert grip_force_n(1.0, 0.5, 0.02, (0.01, 0.0)) == pytest.approx(2.0 * weight_rule)  # d∥ = w/2
+    assert grip_force_n(1.0, 0.5, 0.02, (0.0, -0.005)) == pytest.approx(2.0 * weight_rule)  # |d⊥| = r
+    assert grip_force_n(100.0, 0.5, 0.02) == 300.0 and grip_force_n(0.001, 0.5, 0.02) == 3.0
+    # the planner takes the centre of mass from the mesh: the hammer is pinched at it, the
+    # bowl's rim 75 mm from it across a 5.6 mm wall
+    hammer, bowl = OBJECTS.spec("hammer"), OBJECTS.spec("bowl")
+    plan = plan_grasp(OBJECTS, "hammer", hammer.grasps[0])
+    assert plan.force_n == pytest.approx(grip_force_n(hammer.mass_kg, hammer.friction, plan.width_m), rel=0.15)
+    plan = plan_grasp(OBJECTS, "bowl", bowl.grasps[0])
+    assert plan.force_n > 20.0 * grip_force_n(bowl.mass_kg, bowl.friction, plan.width_m)
 
 
 def test_a_held_object_swings_with_the_shake():

@@ -49,6 +49,15 @@ def test_the_robotiq_like_pinch_pulls_out_at_its_friction_load():
     assert f["payload_n"] == pytest.approx(f["normal_force_n"], rel=0.1), f  # 2μN with μ = 0.5
 
 
+def test_the_parallel_jaw_pinch_pulls_out_at_its_friction_load_both_ways():
+    """With the pads' torsional friction the block slides out at 2μN (μ = 0.5) whichever
+    way it is pulled; with point contacts alone it turned in the grip and left at 82–85 %."""
+    entry = parse_entry("parallel-jaw/current-linear/current-limit")
+    for direction in ("radial", "axial"):
+        f = _pull("parallel", 50.0, 100.0, direction, entry=entry)
+        assert f["payload_n"] == pytest.approx(f["normal_force_n"], rel=0.05), (direction, f)
+
+
 def test_baselines_cannot_envelop():
     kind = KINDS["pullout"]
     params = kind.validate(

@@ -10,7 +10,7 @@ from glbench.driver import DriverCommand, MotorDriver
 from glbench.errors import InvalidSimulation
 from glbench.mechanism import DEFAULT_PARAMS as P
 from glbench.sim.agreement import ENVELOPING_CASES, SIDEWAYS, measure_grasp, measure_pinch, pinch_rig
-from glbench.sim.gl_robot import GLRobotLinkage
+from glbench.sim.gl_robot import PAD_FRICTION, PAD_TORSION_RADIUS_M, GLRobotLinkage
 from glbench.sim.rig import GripperRig
 from glbench.sim.settings import LINKAGE_SETTINGS
 from glbench.sim.world import World
@@ -250,3 +250,40 @@ def test_eq34_with_its_stops_against_simulated_enveloping_grasps(case):
     assert abs(g.total_error) <= 0.05
     assert g.worst_phalanx_error <= 0.10
     assert g.theta_rad == pytest.approx(tuple(x * DEG for x in g.theta_target_deg), abs=1.0 * DEG)
+
+
+@pytest.mark.parametrize("load", [0.7, 1.4])
+def test_a_pad_contact_resists_turning_with_mu_n_r(load):
+    """A ball (one contact point, so no torsion from spread points) resting on a plate
+    with the pads' contact settings, turned about the normal by ``load`` × μ·N·r: it
+    holds below the bound and spins above it."""
+    world = World(LINKAGE_SETTINGS, seed=0, table=False)
+    c = world.client
+    box = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.05, 0.05, 0.01], physicsClientId=c)
+    plate = pb.createMultiBody(0.0, box, basePosition=[0, 0, -0.01], physicsClientId=c)
+    pb.changeDynamics(plate, -1, lateralFriction=PAD_FRICTION, spinningFriction=PAD_TORSION_RADIUS_M, physicsClientId=c)
+    mass, radius, mu = 1.0, 0.02, 0.5
+    sphere = pb.createCollisionShape(pb.GEOM_SPHERE, radius=radius, physicsClientId=c)
+    ball = pb.createMultiBody(mass, sphere, basePosition=[0, 0, radius], physicsClientId=c)
+    pb.changeDynamics(ball, -1, lateralFriction=mu, spinningFriction=0.0, rollingFriction=0.0, physicsClientId=c)
+    bound = mu * mass * 9.81 * PAD_TORSION_RADIUS_M
+    turned = 0.0
+    for _ in range(round(0.5 / world.settings.timestep_s)):
+        pb.applyExternalTorque(ball, -1, [0.0, 0.0, load * bound], pb.WORLD_FRAME, physicsClientId=c)
+        world.step()
+        turned += pb.getBaseVelocity(ball, physicsClientId=c)[1][2] * world.settings.timestep_s
+    world.close()
+    if load < 1.0:
+        assert abs(turned) < 1.0 * DEG
+    else:
+        assert turned > 20.0 * DEG
+
+
+def test_gl_robots_pads_carry_the_torsional_friction():
+    world = World(LINKAGE_SETTINGS, seed=0, table=False)
+    robot = GLRobotLinkage(world, T_flange_to_world=SIDEWAYS, theta=(25 * DEG, P.alpha_parallel_rad - 25 * DEG, 0.0))
+    for finger in ("r", "l"):
+        for phalanx in ("proximal", "intermediate", "distal"):
+            info = pb.getDynamicsInfo(robot.body, robot.link[f"{finger}_{phalanx}"], physicsClientId=world.client)
+            assert info[7] == pytest.approx(PAD_TORSION_RADIUS_M)  # spinning friction
+    world.close()

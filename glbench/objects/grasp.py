@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from glbench.objects.build import BuiltObject
 from glbench.objects.spec import GraspSpec
 
-__all__ = ["closing_interval"]
+__all__ = ["closing_interval", "resting_com_m"]
 
 Array = NDArray[np.float64]
 
@@ -47,6 +47,16 @@ def _clip(
         else:
             lo = max(lo, t)
     return (lo, hi) if lo < hi else None
+
+
+def resting_com_m(built: BuiltObject, rest_pose: str) -> Array:
+    """The object's centre of mass [m] resting in ``rest_pose`` at the world origin (the
+    frame the grasp specs use)."""
+    rest = built.spec.rest_pose(rest_pose)
+    rot = _rest_rotation(rest.rpy_rad)
+    mass = sum(b.mass.mass_kg for b in built.bodies)
+    com = sum(b.mass.mass_kg * np.asarray(b.mass.com_m, dtype=float) for b in built.bodies) / mass
+    return np.asarray(rot @ com + np.array([0.0, 0.0, rest.origin_height_m]))
 
 
 def closing_interval(

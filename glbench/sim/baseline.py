@@ -21,6 +21,7 @@ import pybullet as pb
 
 from glbench.driver.direct import DirectDriveDriver, DirectDriveParams
 from glbench.driver.types import DriverCommand, DriverReading, rad_s_to_rpm
+from glbench.sim.gl_robot import PAD_TORSION_RADIUS_M
 from glbench.sim.rig import Actor
 from glbench.sim.world import World
 
@@ -74,6 +75,9 @@ class BaselineGripper:
     closing_axis_hand: tuple[float, float, float]
     PAD_FRICTION = 1.0
     """Rubber pads, the reference coefficient (as GL-Robot's): the contact's μ is the object's."""
+    PAD_TORSION_RADIUS_M = PAD_TORSION_RADIUS_M
+    """The pads' torsional friction radius [m], GL-Robot's
+    (:data:`glbench.sim.gl_robot.PAD_TORSION_RADIUS_M`) unless a gripper says otherwise."""
 
     def __init__(self, world: World) -> None:
         self.world = world
@@ -131,7 +135,10 @@ class BaselineGripper:
         )
         pb.changeConstraint(sync, gearRatio=SYNC_GEAR_RATIO, erp=0.2, maxForce=1.0e4, physicsClientId=c)
         for link in self.pad_links:
-            pb.changeDynamics(self.body, link, lateralFriction=self.PAD_FRICTION, physicsClientId=c)
+            pb.changeDynamics(
+                self.body, link, lateralFriction=self.PAD_FRICTION, spinningFriction=self.PAD_TORSION_RADIUS_M,
+                physicsClientId=c,
+            )  # fmt: skip
         for j in self.finger_joints:
             pb.changeDynamics(self.body, j, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
             pb.setJointMotorControl2(self.body, j, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=c)

@@ -26,7 +26,7 @@ from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.params import PHALANX_NAMES
 from glbench.sim.world import World, name_maps
 
-__all__ = ["PAD_FRICTION", "GLRobotBody", "GLRobotLinkage", "Pose"]
+__all__ = ["PAD_FRICTION", "PAD_TORSION_RADIUS_M", "GLRobotBody", "GLRobotLinkage", "Pose"]
 
 
 Pose = tuple[tuple[float, float, float], tuple[float, float, float, float]]
@@ -36,6 +36,16 @@ Pose = tuple[tuple[float, float, float], tuple[float, float, float, float]]
 PAD_FRICTION = 1.0
 """GL-Robot's phalanges carry rubber pads; their coefficient is the reference (1.0), so
 the contact's μ is the object's (PyBullet combines friction as the product)."""
+PAD_TORSION_RADIUS_M = 0.005
+"""The pads' torsional friction: a contact patch resists turning about its normal with a
+torque of μ·N·r, r the pressure-weighted mean distance from the patch's centre. Bullet's
+point contacts have none of it (a rigid pad's normal force sits on one manifold point),
+so it is given as the pads' spinning friction: Bullet bounds the torsional impulse by
+(spinning_pad·μ_object + spinning_object·μ_pad)·N, i.e. r·μ·N with the objects' spinning
+friction 0. r = 5 mm is a strip across the 20 mm pad under uniform pressure (r = w/4) —
+the patch a flat face or an edge makes across the pad; a wider face has more, a ball's
+small patch less. Without it the hammer, the adjustable wrench and the 25 kg dumbbell
+turned in the grip (31°, 77°, 38°); with it they turn 1.4°, 0.2°, 4.7°."""
 
 
 @dataclass(frozen=True)
@@ -147,8 +157,10 @@ class GLRobotBody:
                     physicsClientId=c,
                 )
             # rubber pads: an object's spec states its friction against them, and PyBullet
-            # multiplies the two bodies' coefficients
-            pb.changeDynamics(self.body, j, lateralFriction=PAD_FRICTION, physicsClientId=c)
+            # multiplies the two bodies' coefficients; the patch's torsional friction
+            pb.changeDynamics(
+                self.body, j, lateralFriction=PAD_FRICTION, spinningFriction=PAD_TORSION_RADIUS_M, physicsClientId=c
+            )
             if j >= 0:
                 # the default velocity motors would act as joint friction on the passive joints
                 pb.setJointMotorControl2(self.body, j, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=c)

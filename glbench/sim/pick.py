@@ -6,8 +6,9 @@ the mechanism model gives the θ1 at which parallel pads meet it, the pre-shape 
 (the width plus 12 mm a side) and the tcp height that puts the distal pads' midpoints
 at the grasp centre (keeping the fingertips above the table); an enveloping grasp puts
 the proximal joints ``standoff_m`` above the centre with the hand fully open. The grip
-force is set from the object's nominal mass (2.5 × m·g over the two pads' friction,
-3–300 N) through the model's current for that force: the current limit the motor
+force is set from the object's nominal mass and centre of mass (:func:`grip_force_n`:
+2.5 × what the pads' friction needs to carry the weight and its moment about the
+grasp, 3–300 N) through the model's current for that force: the current limit the motor
 stalls at, or — GL-Robot's way with a fragile object — the ceiling of a force-feedback
 close on its sensorless ``ms-lstm`` estimate. Before anything moves, the arm's joint
 torques for the object's mass at the top of the lift are checked against the arm's
@@ -32,7 +33,7 @@ from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.kinematics import parallel_joints, parallel_nut_position
 from glbench.mechanism.validation import parallel_theta1_range
 from glbench.mechanism.workspace import parallel_gap
-from glbench.objects.grasp import closing_interval
+from glbench.objects.grasp import closing_interval, resting_com_m
 from glbench.objects.registry import ObjectSet, object_set
 from glbench.objects.spec import GraspSpec
 from glbench.robots.kinematics import ArmKinematics
@@ -41,6 +42,7 @@ from glbench.sensing.model import theta1_for_gap
 from glbench.sensing.ms_lstm import MSLSTMEstimator
 from glbench.sim.agreement import current_for_force
 from glbench.sim.arm import ArmSim
+from glbench.sim.gl_robot import PAD_TORSION_RADIUS_M
 from glbench.sim.objects import load_object
 from glbench.sim.rig import GripperRig
 from glbench.sim.settings import settings_for
@@ -51,6 +53,7 @@ __all__ = [
     "CONTROLLERS",
     "GraspPlan",
     "PickResult",
+    "grip_force_n",
     "plan_grasp",
     "run_pick",
     "squeeze_n",
@@ -103,6 +106,25 @@ SHAKE_STEP_M = 0.002
 back within a step — a brisk shake, a few m/s² at the reversals."""
 
 
+def grip_force_n(mass_kg: float, mu: float, width_m: float, com_offset_m: tuple[float, float] = (0.0, 0.0)) -> float:
+    """The pads' normal force [N] a parallel pinch of ``width_m`` needs to hold an object
+    of ``mass_kg`` by Coulomb friction ``mu``, its centre of mass ``com_offset_m`` (along
+    the closing direction, across it; horizontal [m]) from the pinch, times
+    :data:`FORCE_SAFETY`, within :data:`FORCE_RANGE_N`.
+
+    Each pad's friction carries half the weight; a centre of mass along the closing
+    direction hangs a moment m·g·d∥ on the pads' opposed vertical friction, w apart (a
+    pad's share grows by m·g·d∥/w); one across it, a moment m·g·d⊥ about the closing
+    axis on the two patches' torsional friction, 2·μ·N·r
+    (:data:`~glbench.sim.gl_robot.PAD_TORSION_RADIUS_M`). The three shares of the
+    friction limit are added (a sufficient bound):
+    N = m·g/(2μ) · (1 + 2·|d∥|/w + |d⊥|/r).
+    """
+    along, across = (abs(x) for x in com_offset_m)
+    need = mass_kg * 9.81 / (2.0 * mu) * (1.0 + 2.0 * along / width_m + across / PAD_TORSION_RADIUS_M)
+    return float(np.clip(FORCE_SAFETY * need, *FORCE_RANGE_N))
+
+
 @dataclass(frozen=True)
 class GraspPlan:
     """A hand pose and closing set-points for one grasp (world frame, object at the origin);
@@ -128,8 +150,6 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
     max_gap = float(parallel_gap(params, lo_t1))
     centre_z = float(grasp.center_m[2])
     reach = params.l1_m + params.l2_m + 0.5 * params.l3_m  # O1 → tcp along the approach
-    mu = spec.friction
-    force = float(np.clip(FORCE_SAFETY * spec.mass_kg * 9.81 / (2.0 * mu), *FORCE_RANGE_N))
     if grasp.mode == "parallel":
         height = spec.size_m[2]
         clearance = max(MIN_TIP_CLEARANCE_M, min(TIP_CLEARANCE_M, 0.3 * height))
@@ -149,9 +169,14 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
         assert grasp.standoff_m is not None
         tcp_z = centre[2] + grasp.standoff_m - reach
         t_open, t_contact = lo_t1, None
+        # the phalanges wrap the section: the weight is what the friction carries
+        force = grip_force_n(spec.mass_kg, spec.friction, width)
         current = current_for_force(50.0, force, params)
     else:
         held = (held[0], held[1], pad_z)
+        offset = resting_com_m(built, grasp.rest_pose)[:2] - centre[:2]
+        across = np.array([-d[1], d[0]])
+        force = grip_force_n(spec.mass_kg, spec.friction, width, (float(offset @ d[:2]), float(offset @ across)))
         t_contact = theta1_for_gap(params, width)
         t_open = theta1_for_gap(params, width + 2.0 * PRESHAPE_MARGIN_M)
         tcp_z = pad_z - params.l1_m * (1.0 - math.sin(t_contact))

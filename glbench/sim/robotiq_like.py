@@ -88,6 +88,12 @@ class Robotiq2F85Like(BaselineGripper):
     )
     closing_sign = -1.0
     closing_axis_hand = (1.0, 0.0, 0.0)
+    PAD_TORSION_RADIUS_M = 0.0
+    """Point contacts, without the pads' torsional friction: given it (even 1 mm), this
+    body's pinch of a 50 mm block at 100 N let go at 13.5 N radially and 35.6 N axially
+    (97.5 N and 82.1 N without; 2μN = 100 N), where the parallel jaw's rose to 100.7 N
+    both ways — Bullet's torsional rows on these pad links, not understood yet; measured
+    with ``tests/test_pull.py``'s pull-out."""
 
     def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float) -> None:
         super().__init__(world)
