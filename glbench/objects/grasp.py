@@ -23,8 +23,12 @@ PAD_LINES_M = (-0.008, 0.0, 0.008)
 """Offsets across the 20 mm pad (along the joint axes) of the lines that are probed."""
 
 
-def _rest_rotation(rpy: tuple[float, float, float]) -> Array:
-    return np.asarray(trimesh.transformations.euler_matrix(*rpy, axes="sxyz")[:3, :3])
+def _resting(built: BuiltObject, rest_pose: str) -> tuple[Array, Array]:
+    """The rotation and the shift that put the object frame in ``rest_pose`` at the world
+    origin: the pose's roll-pitch-yaw, and its origin this high above the table."""
+    rest = built.spec.rest_pose(rest_pose)
+    rot = np.asarray(trimesh.transformations.euler_matrix(*rest.rpy_rad, axes="sxyz")[:3, :3])
+    return rot, np.array([0.0, 0.0, rest.origin_height_m])
 
 
 def _clip(
@@ -52,11 +56,10 @@ def _clip(
 def resting_com_m(built: BuiltObject, rest_pose: str) -> Array:
     """The object's centre of mass [m] resting in ``rest_pose`` at the world origin (the
     frame the grasp specs use)."""
-    rest = built.spec.rest_pose(rest_pose)
-    rot = _rest_rotation(rest.rpy_rad)
+    rot, shift = _resting(built, rest_pose)
     mass = sum(b.mass.mass_kg for b in built.bodies)
     com = sum(b.mass.mass_kg * np.asarray(b.mass.com_m, dtype=float) for b in built.bodies) / mass
-    return np.asarray(rot @ com + np.array([0.0, 0.0, rest.origin_height_m]))
+    return np.asarray(rot @ com + shift)
 
 
 def closing_interval(
@@ -71,9 +74,7 @@ def closing_interval(
     Raises:
         ValueError: if no material lies on the closing line within reach.
     """
-    rest = built.spec.rest_pose(grasp.rest_pose)
-    rot = _rest_rotation(rest.rpy_rad)
-    shift = np.array([0.0, 0.0, rest.origin_height_m])  # the object frame's origin rests this high
+    rot, shift = _resting(built, grasp.rest_pose)
     direction = np.array([math.cos(grasp.yaw_rad), math.sin(grasp.yaw_rad), 0.0])
     across = np.array([-direction[1], direction[0], 0.0])
     centre = np.asarray(grasp.center_m, dtype=float)

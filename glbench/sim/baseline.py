@@ -21,7 +21,7 @@ import pybullet as pb
 
 from glbench.driver.direct import DirectDriveDriver, DirectDriveParams
 from glbench.driver.types import DriverCommand, DriverReading, rad_s_to_rpm
-from glbench.sim.gl_robot import PAD_TORSION_RADIUS_M
+from glbench.sim.gl_robot import PAD_FRICTION, PAD_TORSION_RADIUS_M
 from glbench.sim.rig import Actor
 from glbench.sim.world import World
 
@@ -73,8 +73,9 @@ class BaselineGripper:
     closing_sign: float
     """+1 if closing increases the finger joints' value, −1 if it decreases it."""
     closing_axis_hand: tuple[float, float, float]
-    PAD_FRICTION = 1.0
-    """Rubber pads, the reference coefficient (as GL-Robot's): the contact's μ is the object's."""
+    PAD_FRICTION = PAD_FRICTION
+    """Rubber pads, GL-Robot's reference coefficient (:data:`glbench.sim.gl_robot.PAD_FRICTION`):
+    the contact's μ is the object's."""
     PAD_TORSION_RADIUS_M = PAD_TORSION_RADIUS_M
     """The pads' torsional friction radius [m], GL-Robot's
     (:data:`glbench.sim.gl_robot.PAD_TORSION_RADIUS_M`) unless a gripper says otherwise."""
