@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import shutil
 import tomllib
@@ -168,6 +169,8 @@ def _good() -> dict:
         (lambda d: d.pop("grasps"), "grasps"),
         (lambda d: d.update(fragile={"crush_force_n": 5.0, "source": "s", "stiffness_n_per_m": -1.0}),
          "fragile.stiffness_n_per_m"),
+        (lambda d: d["grasps"][0].update(tilt_deg=50.0), "grasps[0].tilt_deg"),
+        (lambda d: d["grasps"][0].update(tilt_deg=20.0, tilt_free_deg=30.0), "grasps[0].tilt_free_deg"),
     ],
 )  # fmt: skip
 def test_bad_spec_names_the_object_and_the_field(change, field):
@@ -251,6 +254,32 @@ def test_a_grasp_in_another_resting_pose_closes_on_the_object_as_it_rests():
     above = GraspSpec("above", "lying", (0.0, -0.105, 0.17), 0.0, "parallel")
     with pytest.raises(ValueError, match="no material"):
         closing_interval(built, above, 0.2)
+
+
+def test_a_tilted_grasp_closes_along_its_tilted_line(monkeypatch):
+    """Tilted 30° (yaw 0), a grasp closes along (cos 30°, 0, −sin 30°) and approaches along
+    (−sin 30°, 0, −cos 30°), perpendicular to it; untilted, along x and straight down. On
+    the 32 mm round grip of the dumbbell the tilted line still meets 32 mm; on the bowl's
+    3 mm wall, sloping 18.74°, the flush line through the centre meets 3 mm and the
+    untilted one 3 / cos 18.74° = 3.17 mm."""
+    flat = GraspSpec("g", "upright", (0.0, 0.0, 0.0), 0.0, "parallel")
+    assert flat.closing_direction == (1.0, 0.0, -0.0) and flat.approach_direction == (-0.0, -0.0, -1.0)
+    g = GraspSpec("g", "upright", (0.0, 0.0, 0.0), 0.0, "parallel", tilt_rad=math.radians(30.0))
+    d, a = np.array(g.closing_direction), np.array(g.approach_direction)
+    assert d == pytest.approx([math.cos(math.pi / 6), 0.0, -0.5])
+    assert a == pytest.approx([-0.5, 0.0, -math.cos(math.pi / 6)])
+    assert d @ a == pytest.approx(0.0, abs=1e-15)
+    bar = OBJECTS.spec("dumbbell_30kg").grasps[1]
+    tilted_bar = dataclasses.replace(bar, tilt_rad=math.radians(30.0))
+    a0, b0 = closing_interval(OBJECTS.built("dumbbell_30kg"), tilted_bar, 0.1)
+    assert 0.032 * math.cos(math.pi / 32) - 1e-9 < b0 - a0 < 0.032 + 1e-9  # a 32-gon: flats to corners
+    bowl = OBJECTS.spec("bowl").grasps[0]
+    assert math.degrees(bowl.tilt_rad) == pytest.approx(18.74)
+    monkeypatch.setattr("glbench.objects.grasp.PAD_LINES_M", (0.0,))  # the centre line alone
+    a1, b1 = closing_interval(OBJECTS.built("bowl"), bowl, 0.05)
+    assert b1 - a1 == pytest.approx(0.003, abs=2e-5)
+    a2, b2 = closing_interval(OBJECTS.built("bowl"), dataclasses.replace(bowl, tilt_rad=0.0), 0.05)
+    assert b2 - a2 == pytest.approx(0.003 / math.cos(bowl.tilt_rad), abs=2e-5)
 
 
 def test_a_fragile_shell_gets_its_stiffness_as_contact_stiffness():

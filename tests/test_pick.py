@@ -2,16 +2,22 @@
 
 from __future__ import annotations
 
+import dataclasses
+import math
+
+import numpy as np
 import pytest
 
 from glbench.errors import ParameterError
 from glbench.objects import object_set
+from glbench.objects.registry import ObjectSet
+from glbench.robots.kinematics import ArmKinematics
 from glbench.sim.pick import grip_force_n, plan_grasp, run_pick
 
 OBJECTS = object_set()
 
 
-@pytest.mark.parametrize("name", ["coin", "banana", "cylinder_switch_30deg", "hammer", "adjustable_wrench"])
+@pytest.mark.parametrize("name", ["coin", "banana", "cylinder_switch_30deg", "hammer", "adjustable_wrench", "bowl"])
 def test_gl_robot_lifts_objects_from_their_canonical_grasp(name):
     r = run_pick(name)
     assert r.outcome == "lifted", r
@@ -26,8 +32,10 @@ def test_the_grip_force_carries_the_weight_and_its_moment():
     assert grip_force_n(1.0, 0.5, 0.02, (0.01, 0.0)) == pytest.approx(2.0 * weight_rule)  # d∥ = w/2
     assert grip_force_n(1.0, 0.5, 0.02, (0.0, -0.005)) == pytest.approx(2.0 * weight_rule)  # |d⊥| = r
     assert grip_force_n(100.0, 0.5, 0.02) == 300.0 and grip_force_n(0.001, 0.5, 0.02) == 3.0
+    # tilted 30°, the weight's 0.5·m·g along the closing line unloads the upper pad by half
+    assert grip_force_n(1.0, 0.5, 0.02, tilt_rad=math.pi / 6) == pytest.approx(weight_rule + 2.5 * 0.25 * 9.81)
     # the planner takes the centre of mass from the mesh: the hammer is pinched at it, the
-    # bowl's rim 75 mm from it across a 5.6 mm wall
+    # bowl's rim 77 mm from it across its 3 mm wall
     hammer, bowl = OBJECTS.spec("hammer"), OBJECTS.spec("bowl")
     plan = plan_grasp(OBJECTS, "hammer", hammer.grasps[0])
     assert plan.force_n == pytest.approx(grip_force_n(hammer.mass_kg, hammer.friction, plan.width_m), rel=0.15)
@@ -61,10 +69,36 @@ def test_a_fragile_object_is_closed_on_by_force_feedback_and_survives():
 
 def test_an_object_the_arm_cannot_carry_is_refused_before_it_moves():
     """30 kg at the tcp pointing down: the UR5's elbow (150 N·m) and wrist 1 (28 N·m)
-    are over their limits wherever it stands; the 25 kg dumbbell is within them."""
-    r = run_pick("dumbbell_30kg", "grip_pinch")
+    are over their limits wherever it stands, if the grasp may not be tilted."""
+    objs = ObjectSet(OBJECTS.objects_dir)
+    spec = objs.spec("dumbbell_30kg")
+    rigid = tuple(dataclasses.replace(g, tilt_free_rad=0.0) for g in spec.grasps)
+    objs.specs["dumbbell_30kg"] = dataclasses.replace(spec, grasps=rigid)
+    r = run_pick("dumbbell_30kg", "grip_pinch", objects=objs)
     assert r.outcome == "arm_overload"
     assert "elbow_joint" in r.detail and "wrist_1_joint" in r.detail and r.lifted_m == 0.0
+    assert r.distance_m == pytest.approx(0.45)
+
+
+def test_a_heavy_bar_is_tilted_and_set_nearer_until_the_arm_carries_it():
+    """The 30 kg dumbbell overloads the UR5 pointing down at 0.45 m; its grip may turn 30°
+    about the bar. Turned 20° and set 0.40 m from the arm's base, the weight hangs
+    nearer wrist 1's axis and the elbow's, every joint within its limit, and it lifts.
+    The 25 kg dumbbell, which the arm carries as it is, is neither turned nor moved."""
+    kin = ArmKinematics("ur5", fidelity="transmission")
+    r = run_pick("dumbbell_30kg", "grip_pinch")
+    assert r.outcome == "lifted", r
+    assert math.degrees(r.plan.tilt_rad) == pytest.approx(20.0) and r.distance_m == pytest.approx(0.40)
+    place = np.array([r.distance_m - 0.45, 0.0, 0.10])
+    pose = kin.pointing_down(np.array(r.plan.tcp_m) + place, r.plan.yaw_rad, r.plan.tilt_rad)
+    grasp = OBJECTS.spec("dumbbell_30kg").grasps[1]
+    tilted = dataclasses.replace(grasp, tilt_rad=r.plan.tilt_rad)
+    assert pose.rotation[:, 0] == pytest.approx(tilted.closing_direction)
+    assert pose.rotation[:, 2] == pytest.approx(tilted.approach_direction)
+    q = kin.ik(pose, np.array(kin.spec.home_rad))
+    assert np.all(np.abs(kin.payload_torques(q, 30.0)) < kin.effort_limits)
+    light = run_pick("dumbbell_25kg", "grip_pinch", hold_s=0.0)
+    assert light.plan.tilt_rad == 0.0 and light.distance_m == pytest.approx(0.45)
 
 
 def test_bad_grasp_or_controller_is_named():

@@ -68,21 +68,23 @@ def closing_interval(
     """The material's extent [m] along the closing direction, relative to the grasp
     centre, within ``reach_m`` of it (e.g. half the hand's opening): the pads meet the
     object at its ends. Lines are probed across the pad (:data:`PAD_LINES_M`) and at
-    each of ``heights_m`` (vertical offsets from the centre [m]: the pad's span, since a
-    pad taller than the grasp height meets the widest section it covers).
+    each of ``heights_m`` (offsets from the centre against the approach, upwards
+    without a tilt [m]: the pad's span, since a pad taller than the grasp height meets
+    the widest section it covers).
 
     Raises:
         ValueError: if no material lies on the closing line within reach.
     """
     rot, shift = _resting(built, grasp.rest_pose)
-    direction = np.array([math.cos(grasp.yaw_rad), math.sin(grasp.yaw_rad), 0.0])
-    across = np.array([-direction[1], direction[0], 0.0])
+    direction = np.array(grasp.closing_direction)
+    up = -np.array(grasp.approach_direction)
+    across = np.cross(up, direction)
     centre = np.asarray(grasp.center_m, dtype=float)
     lo, hi = math.inf, -math.inf
     for body in built.bodies:
         for piece in body.pieces:
             for off, dz in itertools.product(PAD_LINES_M, heights_m):
-                span = _clip(piece, centre + off * across + np.array([0.0, 0.0, dz]), direction, rot, shift)
+                span = _clip(piece, centre + off * across + dz * up, direction, rot, shift)
                 if span is None:
                     continue
                 a, b = max(span[0], -reach_m), min(span[1], reach_m)

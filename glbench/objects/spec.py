@@ -66,6 +66,9 @@ plane, starting on +x; hull: the convex hull of ``points_m``; mesh: a watertight
 file inside ``objects/``."""
 
 GRASP_MODES = ("parallel", "enveloping")
+MAX_TILT_DEG = 45.0
+"""A grasp's tilt from the vertical approach is at most this [deg]: the approach stays
+from above, the palm clear of the table."""
 
 
 class ObjectSpecError(GLBenchError, ValueError):
@@ -115,7 +118,7 @@ class RestPose:
 
 @dataclass(frozen=True)
 class GraspSpec:
-    """A canonical top-down grasp, given in the table frame of the object resting in
+    """A canonical grasp from above, given in the table frame of the object resting in
     ``rest_pose`` at the origin (z up from the table top; for a pose other than the
     first, the object frame turned by the pose and raised by its origin height), and
     independent of the gripper: a planner turns it into a hand pose.
@@ -131,6 +134,13 @@ class GraspSpec:
         standoff_m: for an enveloping grasp, how far beyond the proximal joints (along
             the approach) the centre sits [m].
         expect_lift: False for the honest failure cases (a sheet on the table).
+        tilt_rad: the hand turned this far about its axis across the closing direction
+            [rad]: the closing direction dips this far below the horizontal (outwards
+            along the yaw's direction) and the approach leans as far from the vertical:
+            pads flush with a sloping wall.
+        tilt_free_rad: how far the grasp may be tilted beyond ``tilt_rad`` either way and
+            still hold the same section (a round bar's grasp turned about the bar) [rad]:
+            a planner may use the freedom, e.g. so that the arm carries the load.
     """
 
     name: str
@@ -140,6 +150,21 @@ class GraspSpec:
     mode: str
     standoff_m: float | None = None
     expect_lift: bool = True
+    tilt_rad: float = 0.0
+    tilt_free_rad: float = 0.0
+
+    @property
+    def closing_direction(self) -> tuple[float, float, float]:
+        """The unit vector the fingers close along (table frame)."""
+        c, s = math.cos(self.tilt_rad), math.sin(self.tilt_rad)
+        return (c * math.cos(self.yaw_rad), c * math.sin(self.yaw_rad), -s)
+
+    @property
+    def approach_direction(self) -> tuple[float, float, float]:
+        """The unit vector the hand approaches along, from the palm towards the fingertips
+        (straight down without a tilt; table frame)."""
+        c, s = math.cos(self.tilt_rad), math.sin(self.tilt_rad)
+        return (-s * math.cos(self.yaw_rad), -s * math.sin(self.yaw_rad), -c)
 
 
 @dataclass(frozen=True)
@@ -413,6 +438,8 @@ def parse_spec(name: str, data: Mapping[str, Any], folder: Path | None = None) -
         standoff = g.number("standoff_m", lo=0.0, open_lo=True, hi=0.3) if g.has("standoff_m") else None
         if mode == "enveloping" and standoff is None:
             raise g.fail("standoff_m", "missing (required for an enveloping grasp)")
+        tilt = g.number("tilt_deg", lo=-MAX_TILT_DEG, hi=MAX_TILT_DEG, default=0.0)
+        free = g.number("tilt_free_deg", lo=0.0, hi=MAX_TILT_DEG - abs(tilt), default=0.0)
         grasps.append(
             GraspSpec(
                 g.text("name"),
@@ -422,6 +449,8 @@ def parse_spec(name: str, data: Mapping[str, Any], folder: Path | None = None) -
                 mode,
                 standoff,
                 expect,
+                tilt * _DEG,
+                free * _DEG,
             )
         )
     fragile = None

@@ -181,11 +181,16 @@ class ArmKinematics:
             out.append(q)
         return out
 
-    def pointing_down(self, position_m: Sequence[float] | Array, yaw_rad: float = 0.0) -> FramePose:
+    def pointing_down(
+        self, position_m: Sequence[float] | Array, yaw_rad: float = 0.0, tilt_rad: float = 0.0
+    ) -> FramePose:
         """A tcp pose at ``position_m`` with the approach axis (tcp z) pointing down and
-        the fingers closing along world x rotated by ``yaw_rad``.
+        the fingers closing along world x rotated by ``yaw_rad``; ``tilt_rad`` turns the
+        hand about its y axis, dipping the closing direction that far below the horizontal
+        and leaning the approach back as far.
         """
         c, s = math.cos(yaw_rad), math.sin(yaw_rad)
-        x = np.array([c, s, 0.0])
-        z = np.array([0.0, 0.0, -1.0])
+        ct, st = math.cos(tilt_rad), math.sin(tilt_rad)
+        x = np.array([ct * c, ct * s, -st])
+        z = np.array([-st * c, -st * s, -ct])
         return FramePose(np.column_stack([x, np.cross(z, x), z]), np.asarray(position_m, dtype=float))

@@ -1,24 +1,27 @@
 """Pick-and-lift of an object of the set by GL-Robot on an arm, from a canonical grasp.
 
-The planner turns a grasp spec (a centre, a closing direction, a mode) into a hand pose
-with no per-object tuning: the material's extent on the closing line gives the width;
-the mechanism model gives the θ1 at which parallel pads meet it, the pre-shape opening
-(the width plus 12 mm a side) and the tcp height that puts the distal pads' midpoints
-at the grasp centre (keeping the fingertips above the table); an enveloping grasp puts
-the proximal joints ``standoff_m`` above the centre with the hand fully open. The grip
+The planner turns a grasp spec (a centre, a closing direction — turned by a yaw and
+tilted, for pads flush with a sloping wall —, a mode) into a hand pose with no
+per-object tuning: the material's extent on the closing line gives the width; the
+mechanism model gives the θ1 at which parallel pads meet it, the pre-shape opening (the
+width plus 12 mm a side) and the tcp that puts the distal pads' midpoints at the grasp
+centre (keeping the fingertips above the table); an enveloping grasp puts the proximal
+joints ``standoff_m`` beyond the centre, along the approach, with the hand fully open. The grip
 force is set from the object's nominal mass and centre of mass (:func:`grip_force_n`:
 2.5 × what the pads' friction needs to carry the weight and its moment about the
 grasp, 3–300 N) through the model's current for that force: the current limit the motor
 stalls at, or — GL-Robot's way with a fragile object — the ceiling of a force-feedback
 close on its sensorless ``ms-lstm`` estimate. Before anything moves, the arm's joint
 torques for the object's mass at the top of the lift are checked against the arm's
-limits. Ground truth — contact forces, the object's pose — is read for scoring only:
+limits; an object it cannot carry is tried within its grasp's free tilt and nearer the
+arm's base. Ground truth — contact forces, the object's pose — is read for scoring only:
 the lift is measured where the hand holds the object, which must be off the table, and
 its rotation in the grip is reported.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import deque
 from dataclasses import dataclass
@@ -28,7 +31,7 @@ import numpy as np
 from glbench.control import Controller, ForceFeedbackClose
 from glbench.description.gl_robot import FINGERS
 from glbench.driver import DriverCommand, DriverReading, MotorDriver
-from glbench.errors import InvalidSimulation, ParameterError
+from glbench.errors import InvalidSimulation, KinematicsError, ParameterError
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.kinematics import parallel_joints, parallel_nut_position
 from glbench.mechanism.validation import parallel_theta1_range
@@ -36,7 +39,7 @@ from glbench.mechanism.workspace import parallel_gap
 from glbench.objects.grasp import closing_interval, resting_com_m
 from glbench.objects.registry import ObjectSet, object_set
 from glbench.objects.spec import GraspSpec
-from glbench.robots.kinematics import ArmKinematics
+from glbench.robots.kinematics import ArmKinematics, FramePose
 from glbench.sensing.base import Estimator, GraspSetup
 from glbench.sensing.model import theta1_for_gap
 from glbench.sensing.ms_lstm import MSLSTMEstimator
@@ -101,27 +104,43 @@ LIFT_STEP_M = 0.002
 the hammer and the adjustable wrench in the grip as far: the turning is not the lift's
 start and stop.)"""
 HOLD_S = 1.0
+CARRY_DISTANCES_M = (0.40, 0.35, 0.30)
+"""Where an object the arm cannot carry from the origin stands instead: this far from
+the arm's base, nearest the origin first — as one sets a heavy object nearer the arm
+(the payload's moment about the shoulder falls with the distance; 0.30 m keeps the
+hand clear of the base)."""
+TILT_STEP_DEG = 5.0
+"""The step of the search over a grasp's free tilt."""
 SHAKE_STEP_M = 0.002
 """The shake's waypoints, 2 mm apart and 10 ms each: the hand moves at 0.2 m/s and turns
 back within a step — a brisk shake, a few m/s² at the reversals."""
 
 
-def grip_force_n(mass_kg: float, mu: float, width_m: float, com_offset_m: tuple[float, float] = (0.0, 0.0)) -> float:
+def grip_force_n(
+    mass_kg: float,
+    mu: float,
+    width_m: float,
+    com_offset_m: tuple[float, float] = (0.0, 0.0),
+    tilt_rad: float = 0.0,
+) -> float:
     """The pads' normal force [N] a parallel pinch of ``width_m`` needs to hold an object
     of ``mass_kg`` by Coulomb friction ``mu``, its centre of mass ``com_offset_m`` (along
-    the closing direction, across it; horizontal [m]) from the pinch, times
-    :data:`FORCE_SAFETY`, within :data:`FORCE_RANGE_N`.
+    the closing direction, across it [m]) from the pinch, the hand tilted ``tilt_rad``,
+    times :data:`FORCE_SAFETY`, within :data:`FORCE_RANGE_N`.
 
     Each pad's friction carries half the weight; a centre of mass along the closing
-    direction hangs a moment m·g·d∥ on the pads' opposed vertical friction, w apart (a
-    pad's share grows by m·g·d∥/w); one across it, a moment m·g·d⊥ about the closing
-    axis on the two patches' torsional friction, 2·μ·N·r
+    direction hangs a moment m·g·d∥ on the pads' opposed friction, w apart (a pad's share
+    grows by m·g·d∥/w); one across it, a moment m·g·d⊥ about the closing axis on the two
+    patches' torsional friction, 2·μ·N·r
     (:data:`~glbench.sim.gl_robot.PAD_TORSION_RADIUS_M`). The three shares of the
-    friction limit are added (a sufficient bound):
-    N = m·g/(2μ) · (1 + 2·|d∥|/w + |d⊥|/r).
+    friction limit are added (a sufficient bound). A tilted hand has the weight's
+    component m·g·sin(tilt) along the closing direction, which unloads the upper pad by
+    half of it: N = m·g/(2μ) · (1 + 2·|d∥|/w + |d⊥|/r) + m·g·|sin(tilt)|/2.
     """
     along, across = (abs(x) for x in com_offset_m)
-    need = mass_kg * 9.81 / (2.0 * mu) * (1.0 + 2.0 * along / width_m + across / PAD_TORSION_RADIUS_M)
+    weight = mass_kg * 9.81
+    need = weight / (2.0 * mu) * (1.0 + 2.0 * along / width_m + across / PAD_TORSION_RADIUS_M)
+    need += 0.5 * weight * abs(math.sin(tilt_rad))
     return float(np.clip(FORCE_SAFETY * need, *FORCE_RANGE_N))
 
 
@@ -129,7 +148,9 @@ def grip_force_n(mass_kg: float, mu: float, width_m: float, com_offset_m: tuple[
 class GraspPlan:
     """A hand pose and closing set-points for one grasp (world frame, object at the origin);
     ``held_m`` is where the hand will hold the object: the distal pads' midpoint of a
-    parallel grasp, the enveloped section's centre.
+    parallel grasp, the enveloped section's centre. The hand closes along world x turned
+    by ``yaw_rad`` and tilted ``tilt_rad`` (:attr:`GraspSpec.tilt_rad
+    <glbench.objects.spec.GraspSpec.tilt_rad>`).
     """
 
     tcp_m: tuple[float, float, float]
@@ -140,6 +161,7 @@ class GraspPlan:
     force_n: float
     current_limit_a: float
     held_m: tuple[float, float, float]
+    tilt_rad: float = 0.0
 
 
 def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotParams = DEFAULT_PARAMS) -> GraspPlan:
@@ -148,44 +170,55 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
     spec = built.spec
     lo_t1, _ = parallel_theta1_range(params)
     max_gap = float(parallel_gap(params, lo_t1))
-    centre_z = float(grasp.center_m[2])
+    d = np.array(grasp.closing_direction)
+    approach = np.array(grasp.approach_direction)
+    cos_tilt, sin_tilt = math.cos(grasp.tilt_rad), abs(math.sin(grasp.tilt_rad))
     reach = params.l1_m + params.l2_m + 0.5 * params.l3_m  # O1 → tcp along the approach
+    pad_level = float(grasp.center_m[2])  # the pads' midpoint's height
     if grasp.mode == "parallel":
         height = spec.size_m[2]
         clearance = max(MIN_TIP_CLEARANCE_M, min(TIP_CLEARANCE_M, 0.3 * height))
-        pad_z = max(centre_z, 0.5 * params.l3_m + clearance)
-        # the pad covers the distal phalanx: it meets the widest section over its length
         half = 0.5 * params.l3_m
-        span = np.linspace(pad_z - half, pad_z + half, 9) - centre_z
+        # the pads' lower ends stay ``clearance`` above the table: half a pad along the
+        # approach, and with a tilt the lower pad's side of the (nominal) width lower still
+        width0 = 0.0
+        if sin_tilt > 0.0:
+            a0, b0 = closing_interval(built, grasp, 0.5 * max_gap)
+            width0 = b0 - a0
+        pad_level = max(pad_level, clearance + half * cos_tilt + 0.5 * width0 * sin_tilt)
+        # the pad covers the distal phalanx: it meets the widest section over its length
+        span = (np.linspace(pad_level - half * cos_tilt, pad_level + half * cos_tilt, 9) - grasp.center_m[2]) / cos_tilt
         heights = (0.0, *(float(h) for h in span))  # and the centre's own line
     else:
         heights = (0.0,)
     a, b = closing_interval(built, grasp, 0.5 * max_gap, heights)
     width = b - a
-    d = np.array([math.cos(grasp.yaw_rad), math.sin(grasp.yaw_rad), 0.0])
     centre = np.asarray(grasp.center_m, dtype=float) + 0.5 * (a + b) * d
-    held = (float(centre[0]), float(centre[1]), float(centre[2]))
     if grasp.mode == "enveloping":
         assert grasp.standoff_m is not None
-        tcp_z = centre[2] + grasp.standoff_m - reach
+        tcp = centre + (reach - grasp.standoff_m) * approach
         t_open, t_contact = lo_t1, None
         # the phalanges wrap the section: the weight is what the friction carries
-        force = grip_force_n(spec.mass_kg, spec.friction, width)
+        force = grip_force_n(spec.mass_kg, spec.friction, width, tilt_rad=grasp.tilt_rad)
         current = current_for_force(50.0, force, params)
     else:
-        held = (held[0], held[1], pad_z)
-        offset = resting_com_m(built, grasp.rest_pose)[:2] - centre[:2]
-        across = np.array([-d[1], d[0]])
-        force = grip_force_n(spec.mass_kg, spec.friction, width, (float(offset @ d[:2]), float(offset @ across)))
+        # raised along the approach until the pads clear the table
+        centre = centre - (pad_level - grasp.center_m[2]) / cos_tilt * approach
+        centre[2] = pad_level + 0.5 * (a + b) * d[2]
+        offset = resting_com_m(built, grasp.rest_pose) - centre
+        across = np.cross(-approach, d)
+        force = grip_force_n(
+            spec.mass_kg, spec.friction, width, (float(offset @ d), float(offset @ across)), grasp.tilt_rad
+        )
         t_contact = theta1_for_gap(params, width)
         t_open = theta1_for_gap(params, width + 2.0 * PRESHAPE_MARGIN_M)
-        tcp_z = pad_z - params.l1_m * (1.0 - math.sin(t_contact))
+        tcp = centre + params.l1_m * (1.0 - math.sin(t_contact)) * approach
         current = current_for_force(math.degrees(t_contact), force, params)
     # the fingers must still close: the free-closing current is 0.22 ± 0.04 A at 60 rpm
     current = max(current, MIN_CURRENT_A)
     return GraspPlan(
-        (float(centre[0]), float(centre[1]), float(tcp_z)), grasp.yaw_rad, t_open, t_contact, width, force, current,
-        held,
+        (float(tcp[0]), float(tcp[1]), float(tcp[2])), grasp.yaw_rad, t_open, t_contact, width, force, current,
+        (float(centre[0]), float(centre[1]), float(centre[2])), grasp.tilt_rad,
     )  # fmt: skip
 
 
@@ -217,6 +250,9 @@ class PickResult:
         rotation_rad: how far the object turned from the end of the close to the end of
             the trial (the hand does not turn: this is its rotation in the grip) [rad].
         com_rise_m: how far the object's centre of mass rose from rest.
+        distance_m: how far from the arm's base the object stood (horizontal, to its
+            frame's origin) [m]: the arm's standard place unless the arm could carry the
+            object only nearer.
     """
 
     name: str
@@ -231,6 +267,7 @@ class PickResult:
     shake_excursion_m: float = 0.0
     rotation_rad: float = 0.0
     com_rise_m: float = 0.0
+    distance_m: float = 0.0
 
 
 def _angle_between(q0: tuple[float, ...], q1: tuple[float, ...]) -> float:
@@ -305,16 +342,62 @@ class _Grip:
             self.tick(trial)
 
 
-def _arm_overload(kin: ArmKinematics, tcp_m: np.ndarray, yaw_rad: float, mass_kg: float) -> str:
-    """What overloads the arm holding ``mass_kg`` at ``tcp_m`` pointing down ('' if nothing)."""
-    q = kin.ik(kin.pointing_down(tcp_m, yaw_rad), np.array(kin.spec.home_rad))
+def _arm_load(kin: ArmKinematics, tcp_m: np.ndarray, plan: GraspPlan, mass_kg: float) -> tuple[float, str]:
+    """The arm holding ``mass_kg`` at ``tcp_m`` in the plan's hand orientation: its
+    largest joint torque as a fraction of the joint's limit, and what overloads it ('' if
+    nothing).
+
+    Raises:
+        KinematicsError: if the arm cannot reach the pose.
+    """
+    q = kin.ik(kin.pointing_down(tcp_m, plan.yaw_rad, plan.tilt_rad), np.array(kin.spec.home_rad))
     torques = np.abs(kin.payload_torques(q, mass_kg))
     over = [
         f"{joint} needs {tau:.1f} N·m (limit {limit:.1f})"
         for joint, tau, limit in zip(kin.spec.joints, torques, kin.effort_limits, strict=True)
         if tau > limit
     ]
-    return "; ".join(over)
+    return float(np.max(torques / kin.effort_limits)), "; ".join(over)
+
+
+def _carried_plan(
+    kin: ArmKinematics, objs: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotParams, lift_m: float
+) -> tuple[GraspPlan, np.ndarray, str]:
+    """The plan, and where the object stands (world, its frame's shift from the origin
+    [m]), that the arm can carry at the top of the lift: the canonical grasp at the
+    origin; if the arm is overloaded there, the tilt within the grasp's free tilt
+    (:attr:`GraspSpec.tilt_free_rad`, in :data:`TILT_STEP_DEG` steps) that loads it
+    least, at the origin and then nearer the arm's base (:data:`CARRY_DISTANCES_M`).
+    If none can be carried: the canonical plan, the origin and what overloads the arm.
+    """
+    mass = objs.spec(name).mass_kg
+    lift = np.array([0.0, 0.0, lift_m])
+    plan = plan_grasp(objs, name, grasp, params)
+    ratio, overload = _arm_load(kin, np.asarray(plan.tcp_m) + lift, plan, mass)
+    if ratio <= 1.0:
+        return plan, np.zeros(3), ""
+    base = np.array(kin.spec.base_position_m)
+    reach = float(np.linalg.norm(base[:2]))
+    towards = -base[:2] / reach  # from the arm's base to the origin
+    places = [np.zeros(3)] + [
+        np.array([*(base[:2] + d * towards), 0.0]) for d in CARRY_DISTANCES_M if d < reach
+    ]  # fmt: skip
+    n = math.floor(math.degrees(grasp.tilt_free_rad) / TILT_STEP_DEG + 1e-9)
+    tilts = [grasp.tilt_rad + math.radians(k * TILT_STEP_DEG) for k in range(-n, n + 1)]
+    plans = [plan_grasp(objs, name, dataclasses.replace(grasp, tilt_rad=t), params) for t in tilts]
+
+    def load(p: GraspPlan, place: np.ndarray) -> float:
+        try:
+            return _arm_load(kin, np.asarray(p.tcp_m) + place + lift, p, mass)[0]
+        except KinematicsError:  # out of the arm's reach: not a candidate
+            return math.inf
+
+    for place in places:
+        loads = [load(p, place) for p in plans]
+        best = int(np.argmin(loads))
+        if loads[best] <= 1.0:
+            return plans[best], place, ""
+    return plan, np.zeros(3), overload
 
 
 def run_pick(
@@ -345,8 +428,11 @@ def run_pick(
     Without one, a fragile object gets force feedback and any other the current limit.
 
     Before anything moves, the arm's joint torques holding the object's nominal mass at
-    the top of the lift are checked against the arm's limits: an object the arm cannot
-    carry is ``arm_overload``, with the joint named in ``detail``.
+    the top of the lift are checked against the arm's limits. Where the arm cannot carry
+    it from the origin, the grasp's free tilt and places nearer the arm's base are tried
+    (the least loading tilt, the nearest place to the origin;
+    :attr:`PickResult.distance_m` says where it stood); an object the arm can carry from
+    none is ``arm_overload``, with the joints named in ``detail``.
 
     Raises:
         ParameterError: for an unknown grasp name or controller.
@@ -361,24 +447,26 @@ def run_pick(
         controller = "current-limit" if spec.fragile is None else "force-feedback"
     if controller not in CONTROLLERS:
         raise ParameterError("controller", f"must be one of {', '.join(CONTROLLERS)}, got {controller!r}")
-    plan = plan_grasp(objs, name, grasp, params)
     feedback_rpm = None
     if controller == "force-feedback":
         feedback_rpm = FRAGILE_SPEED_RPM if spec.fragile is not None else SPEED_RPM
     kin = ArmKinematics(arm, fidelity=fidelity)
-    tcp = np.asarray(plan.tcp_m)
-    overload = _arm_overload(kin, tcp + np.array([0.0, 0.0, lift_m]), plan.yaw_rad, spec.mass_kg)
+    plan, place, overload = _carried_plan(kin, objs, name, grasp, params, lift_m)
+    distance = float(np.linalg.norm(place[:2] - np.asarray(kin.spec.base_position_m)[:2]))
     if overload:
-        return PickResult(name, grasp.name, "arm_overload", 0.0, 0.0, 0.0, "none", plan, overload)
+        return PickResult(name, grasp.name, "arm_overload", 0.0, 0.0, 0.0, "none", plan, overload, distance_m=distance)
+    tcp = np.asarray(plan.tcp_m) + place
     world = World(settings_for(fidelity), seed=seed)
     dt = world.settings.timestep_s
     lifted = 0.0
     trial: _Trial | None = None
     try:
-        above = kin.ik(kin.pointing_down(tcp + np.array([0.0, 0.0, 0.12]), plan.yaw_rad), np.array(kin.spec.home_rad))
+        # 120 mm back along the approach (straight above without a tilt)
+        approach = kin.pointing_down(tcp, plan.yaw_rad, plan.tilt_rad)
+        above = kin.ik(FramePose(approach.rotation, tcp - 0.12 * approach.rotation[:, 2]), np.array(kin.spec.home_rad))
         t2, t3 = parallel_joints(params, plan.theta1_open_rad)
         sim = ArmSim(world, kin, above, params, hand_theta=(plan.theta1_open_rad, float(t2), float(t3)))
-        obj = load_object(world, objs, name, (0.0, 0.0), rest_pose=grasp.rest_pose)
+        obj = load_object(world, objs, name, (float(place[0]), float(place[1])), rest_pose=grasp.rest_pose)
         rig = GripperRig(world, sim.gripper, MotorDriver(params, seed=seed), obj=obj.body, actors=[sim, obj])
         trial = _Trial(rig)
         hold = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
@@ -406,9 +494,12 @@ def run_pick(
             if quiet * dt > 0.3:
                 break
         if rig.truth().total_normal_n() <= 0.0:
-            return PickResult(name, grasp.name, "no_contact", 0.0, trial.peak_n, 0.0, "none", plan)
+            return PickResult(
+                name, grasp.name, "no_contact", 0.0, trial.peak_n, 0.0, "none", plan, distance_m=distance
+            )  # fmt: skip
         grasped_q = obj.frame_pose()[1]
-        held = obj.tracker(plan.held_m)
+        held_m = np.asarray(plan.held_m) + place
+        held = obj.tracker((float(held_m[0]), float(held_m[1]), float(held_m[2])))
         held_z0 = held()[2]
 
         def still_held() -> bool:  # it rose where the hand holds it, and left the table
@@ -449,10 +540,12 @@ def run_pick(
             outcome = "lifted"
         return PickResult(
             name, grasp.name, outcome, float(lifted), trial.peak_n, squeeze_n(truth), truth.mode("r"), plan,
-            shake_excursion_m=excursion, rotation_rad=rotation, com_rise_m=com_rise,
+            shake_excursion_m=excursion, rotation_rad=rotation, com_rise_m=com_rise, distance_m=distance,
         )  # fmt: skip
     except InvalidSimulation as e:
         peak = trial.peak_n if trial is not None else 0.0
-        return PickResult(name, grasp.name, "invalid_simulation", float(lifted), peak, 0.0, "none", plan, str(e))
+        return PickResult(
+            name, grasp.name, "invalid_simulation", float(lifted), peak, 0.0, "none", plan, str(e), distance_m=distance
+        )  # fmt: skip
     finally:
         world.close()

@@ -107,6 +107,8 @@ class PickLift:
             "shake_excursion_m": r.shake_excursion_m,
             "rotation_rad": r.rotation_rad,
             "com_rise_m": r.com_rise_m,
+            "tilt_rad": r.plan.tilt_rad,
+            "distance_m": r.distance_m,
             "expected_to_lift": "yes" if expect else "no",
         }
         if r.detail:
