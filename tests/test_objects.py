@@ -170,6 +170,8 @@ def _good() -> dict:
         (lambda d: d.update(fragile={"crush_force_n": 5.0, "source": "s", "stiffness_n_per_m": -1.0}),
          "fragile.stiffness_n_per_m"),
         (lambda d: d["grasps"][0].update(tilt_deg=50.0), "grasps[0].tilt_deg"),
+        (lambda d: d["parts"].__setitem__(0, {"kind": "saddle", "length_m": 0.06, "width_m": 0.04,
+                                              "thickness_m": 0.001}), "parts[0].rise_m"),
         (lambda d: d["grasps"][0].update(tilt_deg=20.0, tilt_free_deg=30.0), "grasps[0].tilt_free_deg"),
     ],
 )  # fmt: skip

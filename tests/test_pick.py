@@ -67,6 +67,17 @@ def test_a_fragile_object_is_closed_on_by_force_feedback_and_survives():
     assert limit.peak_squeeze_n > feedback.peak_squeeze_n + 3.0
 
 
+def test_the_crisp_is_held_on_the_fall_of_the_closing_current():
+    """The crisp (crush 5 N) is pinched at θ1 = 66.8°, where the springs assist the nut: a
+    grip under 11.9 N only lowers the current. Read from that fall, the close stops at the
+    planner's 3 N; the current limit's floor (0.35 A) crushes it."""
+    crush = OBJECTS.spec("crisp").fragile.crush_force_n
+    feedback = run_pick("crisp")
+    assert feedback.outcome == "lifted", feedback
+    assert feedback.peak_squeeze_n < crush
+    assert run_pick("crisp", controller="current-limit", hold_s=0.0).outcome == "crushed"
+
+
 def test_an_object_the_arm_cannot_carry_is_refused_before_it_moves():
     """30 kg at the tcp pointing down: the UR5's elbow (150 N·m) and wrist 1 (28 N·m)
     are over their limits wherever it stands, if the grasp may not be tilted."""

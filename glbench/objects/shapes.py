@@ -2,8 +2,9 @@
 
 Every part kind of :data:`glbench.objects.spec.PART_KINDS` becomes one or more convex
 pieces: a box, a cylinder, a sphere and a capsule are one each; a shell of revolution
-is cut into sectors × profile segments, a swept arc into its segments, so that concave
-objects (a mug, a bowl, a ring) get a convex decomposition by construction. The pieces
+is cut into sectors × profile segments, a swept arc into its segments, a saddle into
+sectors × rings of its elliptic plan, so that concave objects (a mug, a bowl, a ring, a
+crisp) get a convex decomposition by construction. The pieces
 are the collision shapes; their union is the visual mesh and carries the mass
 properties.
 """
@@ -80,6 +81,35 @@ def _shell_pieces(part: PartSpec, name: str, index: int) -> list[trimesh.Trimesh
     return out
 
 
+SADDLE_RINGS = 4
+"""Rings of a saddle's plan (its sectors follow ``segments``): a 62 mm saddle rising 8 mm
+is cut into pieces whose chords sag under 0.1 mm."""
+
+
+def _saddle_pieces(part: PartSpec) -> list[trimesh.Trimesh]:
+    """A plate ``thickness_m`` thick (vertically) over the saddle
+    z = rise/2 · ((2x/L)² − (2y/W)²) on the ellipse of length L (x) and width W (y):
+    its ends on x rise ``rise_m`` above its ends on y."""
+    v = part.values
+    half_l, half_w = 0.5 * float(v["length_m"]), 0.5 * float(v["width_m"])
+    rise, t = float(v["rise_m"]), float(v["thickness_m"])
+    n = int(v.get("segments", SEGMENTS))
+
+    def corners(rho: float, phi: Array) -> Array:
+        x, y = half_l * rho * np.cos(phi), half_w * rho * np.sin(phi)
+        z = 0.5 * rise * ((x / half_l) ** 2 - (y / half_w) ** 2)
+        return np.concatenate([np.stack([x, y, z], axis=-1), np.stack([x, y, z + t], axis=-1)])
+
+    out = []
+    rings = np.linspace(0.0, 1.0, SADDLE_RINGS + 1)
+    for k in range(n):
+        phi = np.array([k, k + 1], dtype=float) * 2.0 * math.pi / n
+        for r0, r1 in zip(rings[:-1], rings[1:], strict=True):
+            points = np.concatenate([corners(float(r0), phi[:1] if r0 == 0.0 else phi), corners(float(r1), phi)])
+            out.append(_hull(points))
+    return out
+
+
 def _arc_pieces(part: PartSpec) -> list[trimesh.Trimesh]:
     """A tube of radius r swept along an arc of radius R in the x–y plane."""
     v = part.values
@@ -139,6 +169,8 @@ def part_pieces(spec: ObjectSpec, index: int, objects_dir: Path) -> list[trimesh
         out = _shell_pieces(part, spec.name, index)
     elif part.kind == "arc":
         out = _arc_pieces(part)
+    elif part.kind == "saddle":
+        out = _saddle_pieces(part)
     elif part.kind == "hull":
         out = [_hull(np.asarray(v["points_m"]))]
     elif part.kind == "mesh":

@@ -55,6 +55,7 @@ PART_KINDS: dict[str, tuple[str, ...]] = {
     "capsule": ("radius_m", "length_m"),
     "shell": ("profile_m", "thickness_m"),
     "arc": ("radius_m", "bend_radius_m", "angle_deg"),
+    "saddle": ("length_m", "width_m", "rise_m", "thickness_m"),
     "hull": ("points_m",),
     "mesh": ("file",),
 }
@@ -62,8 +63,10 @@ PART_KINDS: dict[str, tuple[str, ...]] = {
 shell: a surface of revolution about z through the outer profile [[r, z], ...] with a
 wall ``thickness_m`` inside it, optionally cut to ``sweep_deg`` (default 360°); arc: a
 tube of ``radius_m`` bent at ``bend_radius_m`` through ``angle_deg`` in the part's x–y
-plane, starting on +x; hull: the convex hull of ``points_m``; mesh: a watertight mesh
-file inside ``objects/``."""
+plane, starting on +x; saddle: a plate ``thickness_m`` thick over an elliptic plan
+``length_m`` (x) by ``width_m`` (y), its x ends ``rise_m`` above its y ends (a crisp);
+hull: the convex hull of ``points_m``; mesh: a watertight mesh file inside
+``objects/``."""
 
 GRASP_MODES = ("parallel", "enveloping")
 MAX_TILT_DEG = 45.0

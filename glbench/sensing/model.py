@@ -46,6 +46,11 @@ class ForceLine:
         self._i0 = model_current_for_force(theta1_rad, 0.0, params, motor)
         self._a_per_100n = model_current_for_force(theta1_rad, 100.0, params, motor) - self._i0
 
+    @property
+    def a_per_n(self) -> float:
+        """The current the force takes per newton [A/N]."""
+        return self._a_per_100n / 100.0
+
     def force_n(self, current_a: float) -> float:
         """The force [N] the current makes, never below 0."""
         return max(0.0, 100.0 * (current_a - self._i0) / self._a_per_100n)

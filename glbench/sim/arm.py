@@ -88,6 +88,11 @@ class ArmSim:
         """Set the arm's joint set-points [rad] (held until changed)."""
         self._target = self._check(q)
 
+    @property
+    def target(self) -> NDArray[np.float64]:
+        """The arm's joint set-points [rad]."""
+        return self._target.copy()
+
     def before_step(self) -> None:
         """Drive the arm's joints towards their set-points."""
         pb.setJointMotorControlArray(

@@ -6,17 +6,18 @@ per-object tuning: the material's extent on the closing line gives the width; th
 mechanism model gives the θ1 at which parallel pads meet it, the pre-shape opening (the
 width plus 12 mm a side) and the tcp that puts the distal pads' midpoints at the grasp
 centre (keeping the fingertips above the table); an enveloping grasp puts the proximal
-joints ``standoff_m`` beyond the centre, along the approach, with the hand fully open. The grip
-force is set from the object's nominal mass and centre of mass (:func:`grip_force_n`:
-2.5 × what the pads' friction needs to carry the weight and its moment about the
-grasp, 3–300 N) through the model's current for that force: the current limit the motor
-stalls at, or — GL-Robot's way with a fragile object — the ceiling of a force-feedback
-close on its sensorless ``ms-lstm`` estimate. Before anything moves, the arm's joint
-torques for the object's mass at the top of the lift are checked against the arm's
-limits; an object it cannot carry is tried within its grasp's free tilt and nearer the
-arm's base. Ground truth — contact forces, the object's pose — is read for scoring only:
-the lift is measured where the hand holds the object, which must be off the table, and
-its rotation in the grip is reported.
+joints ``standoff_m`` beyond the centre, along the approach, with the hand fully open.
+The grip force is set from the object's nominal mass and centre of mass
+(:func:`grip_force_n`: 2.5 × what the pads' friction needs to carry the weight and its
+moment about the grasp, 3–300 N) through the model's current for that force: the current
+limit the motor stalls at, or — GL-Robot's way with a fragile object — the ceiling of a
+force-feedback close on its sensorless ``ms-lstm`` estimate and the closing current's
+fall (light grips, which unload the springs-assisted screw before they load it). Before
+anything moves, the arm's joint torques for the object's mass at the top of the lift are
+checked against the arm's limits; an object it cannot carry is tried within its grasp's
+free tilt and nearer the arm's base. Ground truth — contact forces, the object's pose —
+is read for scoring only: the lift is measured where the hand holds the object, which
+must be off the table, and its rotation in the grip is reported.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,6 +43,7 @@ from glbench.objects.registry import ObjectSet, object_set
 from glbench.objects.spec import GraspSpec
 from glbench.robots.kinematics import ArmKinematics, FramePose
 from glbench.sensing.base import Estimator, GraspSetup
+from glbench.sensing.dip import DipWatch
 from glbench.sensing.model import theta1_for_gap
 from glbench.sensing.ms_lstm import MSLSTMEstimator
 from glbench.sim.agreement import current_for_force
@@ -93,16 +96,18 @@ self-locking screw turns into grip force on impact, is (60/600)² = 1 % of that 
 600 rpm (at 600 rpm a 0.35 A close still reached 300–500 N)."""
 MIN_CURRENT_A = 0.35
 """Current floor: above the free-closing current (0.22 ± 0.036 A measured at 60 rpm)."""
-FRAGILE_SPEED_RPM = 30.0
-"""A fragile object's last millimetre, under force feedback: the estimator sees the
-contact some 15 ms late (its filters), and the squeeze builds meanwhile with the pads'
-speed. On the egg (seeds 0–3) the peak squeeze was 24.9–25.5 N at 60 rpm and
-21.4–22.4 N at 30 rpm, against a 30 N crush force."""
+FRAGILE_SPEED_RPM = 15.0
+"""A fragile object's last millimetre, under force feedback: the current's fall is read
+over a 40 ms window (:data:`glbench.sensing.dip.WINDOW_S`), half of it late, and the
+squeeze builds meanwhile with the pads' speed — ~27 N/s on the 10 N/mm crisp at 15 rpm,
+0.55 N in 20 ms. At 30 rpm (55 N/s) over a 20 ms window, whose noise is 0.7 N on the
+falling slope, a close stopped before the pads touched."""
 LIFT_M = 0.10
 LIFT_STEP_M = 0.002
-"""The lift's waypoints, 2 mm apart and 10 ms each: 0.2 m/s. (A quarter of that turned
-the hammer and the adjustable wrench in the grip as far: the turning is not the lift's
-start and stop.)"""
+"""The lift's waypoints, 2 mm apart and 10 ms each, the set-points interpolated between
+them at every tick (:func:`_follow`): 0.2 m/s. (A quarter of that speed turned the
+hammer and the adjustable wrench in the grip as far, before the pads' torsional
+friction: the turning was not the lift's start and stop.)"""
 HOLD_S = 1.0
 CARRY_DISTANCES_M = (0.40, 0.35, 0.30)
 """Where an object the arm cannot carry from the origin stands instead: this far from
@@ -112,8 +117,8 @@ hand clear of the base)."""
 TILT_STEP_DEG = 5.0
 """The step of the search over a grasp's free tilt."""
 SHAKE_STEP_M = 0.002
-"""The shake's waypoints, 2 mm apart and 10 ms each: the hand moves at 0.2 m/s and turns
-back within a step — a brisk shake, a few m/s² at the reversals."""
+"""The shake's waypoints, 2 mm apart and 10 ms each (interpolated as the lift's): the hand
+moves at 0.2 m/s and turns back at once — a brisk shake."""
 
 
 def grip_force_n(
@@ -316,11 +321,16 @@ class _Trial:
 class _Grip:
     """The close and the grip after it: the plan's constant current-limit command at
     :data:`SPEED_RPM`, or — given ``feedback_rpm`` — GL-Robot's sensorless force
-    feedback: the ``ms-lstm`` estimate of every reading stops a close at
-    ``feedback_rpm`` at the plan's force, under the plan's current should it come late.
+    feedback: the ``ms-lstm`` estimate of every reading stops a close at ``feedback_rpm``
+    at the plan's force, under the plan's current should it come late. A ``gentle`` close
+    (a fragile object's) also reads the closing current's fall below its free-closing
+    level (:class:`~glbench.sensing.dip.DipWatch`: the springs assist the nut, so a light
+    grip first unloads the screw) and stops on the larger estimate. At 60 rpm that reading
+    took the noise for a contact on 9 of 61 grasps (the cube's side pinch and 8 graded
+    cylinders stopped untouched), so a close at speed does without it.
     """
 
-    def __init__(self, plan: GraspPlan, feedback_rpm: float | None) -> None:
+    def __init__(self, plan: GraspPlan, feedback_rpm: float | None, gentle: bool = False) -> None:
         self.command = DriverCommand(speed_rpm=SPEED_RPM, current_limit_a=plan.current_limit_a)
         self.feedback: tuple[Estimator, Controller] | None = None
         if feedback_rpm is not None:
@@ -328,7 +338,8 @@ class _Grip:
             self.command = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
             setup = GraspSetup(plan.width_m, start_theta1_rad=plan.theta1_open_rad)
             close = ForceFeedbackClose(plan.force_n, feedback_rpm, plan.current_limit_a)
-            self.feedback = (MSLSTMEstimator(setup), close)
+            estimator: Estimator = MSLSTMEstimator(setup)
+            self.feedback = (DipWatch(estimator) if gentle else estimator, close)
 
     def tick(self, trial: _Trial) -> DriverReading:
         reading = trial.tick(self.command)
@@ -340,6 +351,22 @@ class _Grip:
     def run(self, trial: _Trial, duration_s: float) -> None:
         for _ in trial.steps(duration_s):
             self.tick(trial)
+
+
+def _follow(sim: ArmSim, path: list[np.ndarray], tick: Callable[[], object], step_s: float, dt_s: float) -> None:
+    """Move the arm along ``path`` (joint waypoints ``step_s`` apart in time), its
+    set-points interpolated at every control tick (``tick`` steps the trial once): a
+    real arm's trajectory is continuous. Set-points that jump from waypoint to waypoint
+    load a grasped object with each jump (the egg's vertical acceleration in the lift,
+    averaged over 20 ms, peaked at 23 m/s² with 10 ms jumps of 2 mm).
+    """
+    n = max(1, round(step_s / dt_s))
+    q0 = sim.target
+    for q in path:
+        for k in range(1, n + 1):
+            sim.command(q0 + (q - q0) * (k / n))
+            tick()
+        q0 = q
 
 
 def _arm_load(kin: ArmKinematics, tcp_m: np.ndarray, plan: GraspPlan, mass_kg: float) -> tuple[float, str]:
@@ -422,9 +449,9 @@ def run_pick(
     ``controller`` closes the last millimetres and grips through the lift:
     ``current-limit`` — the planner's current limit (the model's current for the plan's
     force) at :data:`SPEED_RPM`, the motor stalling there; ``force-feedback`` —
-    GL-Robot's sensorless force feedback (the ``ms-lstm`` estimate stops the close at
-    the plan's force; at :data:`FRAGILE_SPEED_RPM` for a fragile object, else
-    :data:`SPEED_RPM`), under the same current limit.
+    GL-Robot's sensorless force feedback (the ``ms-lstm`` estimate stops the close at the
+    plan's force, at :data:`SPEED_RPM`; for a fragile object at :data:`FRAGILE_SPEED_RPM`,
+    on the larger of it and the closing current's fall), under the same current limit.
     Without one, a fragile object gets force feedback and any other the current limit.
 
     Before anything moves, the arm's joint torques holding the object's nominal mass at
@@ -472,9 +499,7 @@ def run_pick(
         hold = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
         trial.run(hold, 0.3)
         start_z = obj.com_m()[2]
-        for q in kin.straight_line(above, tcp, step_m=0.005):
-            sim.command(q)
-            trial.run(hold, 0.01)
+        _follow(sim, kin.straight_line(above, tcp, step_m=0.005), lambda: trial.tick(hold), 0.01, dt)
         trial.run(hold, 0.2)
         if plan.theta1_contact_rad is not None:
             # fast to FAST_STOP_M a side short of the object (the model's nut travel), then slow
@@ -485,7 +510,7 @@ def run_pick(
             trial.run(
                 DriverCommand(speed_rpm=FAST_RPM, current_limit_a=FAST_CURRENT_A, target_position_rad=target), 1.0
             )
-        grip = _Grip(plan, feedback_rpm)
+        grip = _Grip(plan, feedback_rpm, gentle=spec.fragile is not None)
         quiet = 0
         for _ in range(round(6.0 / dt)):
             reading = grip.tick(trial)
@@ -505,9 +530,8 @@ def run_pick(
         def still_held() -> bool:  # it rose where the hand holds it, and left the table
             return held()[2] - held_z0 >= 0.9 * lift_m and not obj.on_table()
 
-        for q in kin.straight_line(sim.joint_positions(), tcp + np.array([0.0, 0.0, lift_m]), step_m=LIFT_STEP_M):
-            sim.command(q)
-            grip.run(trial, 0.01)
+        lift = kin.straight_line(sim.target, tcp + np.array([0.0, 0.0, lift_m]), step_m=LIFT_STEP_M)
+        _follow(sim, lift, lambda: grip.tick(trial), 0.01, dt)
         held_after_lift = still_held()
         grip.run(trial, hold_s)
         held_after_hold = still_held()
@@ -517,12 +541,14 @@ def run_pick(
             # across the closing direction: the hand's y axis after the yaw
             side = np.array([-math.sin(plan.yaw_rad), math.cos(plan.yaw_rad), 0.0])
             centre = np.asarray(held())
+
+            def shaken() -> None:
+                nonlocal excursion
+                grip.tick(trial)
+                excursion = max(excursion, abs(float(np.dot(np.asarray(held()) - centre, side))))
+
             for target in [top + sign * shake_m * side for _ in range(shake_cycles) for sign in (1.0, -1.0)] + [top]:
-                for q in kin.straight_line(sim.joint_positions(), target, step_m=SHAKE_STEP_M):
-                    sim.command(q)
-                    grip.run(trial, 0.01)
-                    moved = float(np.dot(np.asarray(held()) - centre, side))
-                    excursion = max(excursion, abs(moved))
+                _follow(sim, kin.straight_line(sim.target, target, step_m=SHAKE_STEP_M), shaken, 0.01, dt)
             grip.run(trial, 0.3)
         truth = rig.truth()
         lifted = held()[2] - held_z0
