@@ -60,7 +60,7 @@ LEARN_BELOW_N = 1.5
 noise only, the level drifts up, and the noise then reads 3 N before a contact."""
 LEARN_S = 0.2
 """The fall is read once the level has been learned over 0.2 s of steady closing (400
-samples: 1.5 mA of the mean's noise)."""
+samples: about 2 mA of noise in the mean, 4.7 mA × √(80/400), 0.2 N)."""
 CLOSING_RAD_S = 0.05
 """The motor closes when its speed exceeds 0.05 rad/s (0.5 rpm): below the slowest
 crawl of a force-feedback close near its set force (a tenth of 15 rpm, 0.16 rad/s)."""
