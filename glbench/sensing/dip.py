@@ -35,8 +35,7 @@ from glbench.driver.motor import DEFAULT_MOTOR, MotorParams
 from glbench.driver.types import DriverReading
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.sensing.base import Estimate, Estimator
-from glbench.sensing.model import ForceLine
-from glbench.sensing.ms_lstm import LINE_STEP_RAD
+from glbench.sensing.model import ForceLine, force_line_near
 
 __all__ = ["DipWatch"]
 
@@ -133,9 +132,7 @@ class DipWatch:
         elif self._closing_since is None:
             self._closing_since = reading.t
         if closing and self._level_a is not None and self._learned_s >= LEARN_S:
-            theta1 = estimate.theta1_rad
-            if self._line is None or abs(theta1 - self._line.theta1_rad) > LINE_STEP_RAD:
-                self._line = ForceLine(theta1, self.params, self.motor)
+            self._line = force_line_near(self._line, estimate.theta1_rad, self.params, self.motor)
             fall = max(0.0, self._level_a - self._corrected_mean()) / (self._share * self._line.a_per_n)
             self._force_n = min(fall, self._line.force_n(self._floor_a))
         if not closing or self._force_n >= LEARN_BELOW_N:

@@ -6,6 +6,8 @@ force sensor's mount, or the planner's grasp width. It assumes the grasp stays p
 
 from __future__ import annotations
 
+import math
+
 from glbench.driver.motor import DEFAULT_MOTOR, MotorParams
 from glbench.driver.types import DriverReading
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
@@ -17,7 +19,7 @@ from glbench.mechanism.workspace import parallel_gap
 from glbench.sensing.base import Estimate, GraspSetup, LowPass
 from glbench.sensing.linear import CURRENT_FILTER_S
 
-__all__ = ["ForceLine", "GLRobotModel", "model_current_for_force", "theta1_for_gap"]
+__all__ = ["LINE_STEP_RAD", "ForceLine", "GLRobotModel", "force_line_near", "model_current_for_force", "theta1_for_gap"]
 
 
 def model_current_for_force(
@@ -54,6 +56,25 @@ class ForceLine:
     def force_n(self, current_a: float) -> float:
         """The force [N] the current makes, never below 0."""
         return max(0.0, 100.0 * (current_a - self._i0) / self._a_per_100n)
+
+
+LINE_STEP_RAD = math.radians(0.1)
+"""A force line is redrawn when θ1 has moved 0.1° (about 0.3 % of the force per amp at
+40°–80°): the pads of a squeezed compliant object keep closing."""
+
+
+def force_line_near(
+    line: ForceLine | None,
+    theta1_rad: float,
+    params: GLRobotParams = DEFAULT_PARAMS,
+    motor: MotorParams = DEFAULT_MOTOR,
+) -> ForceLine:
+    """``line`` if it was drawn within :data:`LINE_STEP_RAD` of ``theta1_rad``, else a new
+    one there.
+    """
+    if line is None or abs(theta1_rad - line.theta1_rad) > LINE_STEP_RAD:
+        return ForceLine(theta1_rad, params, motor)
+    return line
 
 
 def theta1_for_gap(params: GLRobotParams, gap_m: float) -> float:

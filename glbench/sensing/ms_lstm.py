@@ -62,7 +62,7 @@ from glbench.mechanism.workspace import crank_travel, pad_faces
 from glbench.sensing.base import Estimate, GraspSetup
 from glbench.sensing.features import FeatureStream
 from glbench.sensing.lstm import FEATURES, PAPER_INPUTS, ModeLSTM
-from glbench.sensing.model import ForceLine, model_current_for_force, theta1_for_gap
+from glbench.sensing.model import ForceLine, force_line_near, model_current_for_force, theta1_for_gap
 from glbench.sensing.ms import CurrentStatistics, ParallelPath
 from glbench.sensing.switch import Compensation, SwitchDetector
 
@@ -78,9 +78,6 @@ __all__ = [
 
 MODEL_FORMAT = 1
 MODEL_KIND = "glbench-ms-lstm"
-LINE_STEP_RAD = math.radians(0.1)
-"""The parallel force line is recomputed when θ1 has moved 0.1° (about 0.3 % of the
-force per amp at 40°–80°): the pads of a squeezed compliant object keep closing."""
 MIN_ARM_FRACTION = 0.1
 """A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
 Eq. 34 singular, the paper's k1·k2·k3 ≠ 0)."""
@@ -339,8 +336,7 @@ class MSLSTMEstimator:
         if self.contact_theta1_rad is None:
             return Estimate(reading.t, 0.0, mode="parallel", theta1_rad=theta1)
         # parallel: the statics at the present θ1 (a compliant object lets the pads close on)
-        if self._line is None or abs(theta1 - self._line.theta1_rad) > LINE_STEP_RAD:
-            self._line = ForceLine(theta1, self.params, self.motor)
+        self._line = force_line_near(self._line, theta1, self.params, self.motor)
         return Estimate(reading.t, self._line.force_n(f.current_a), mode="parallel", theta1_rad=theta1)
 
     def current_for_force(self, force_n: float) -> float:
