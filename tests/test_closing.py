@@ -105,3 +105,49 @@ def test_contact_order_maps_invert(params):
         assert back == pytest.approx(q, abs=1e-8)
     with pytest.raises(KinematicsError):
         case3_joints_from_actuator(params, t1, ta - 0.5)
+
+
+def test_engaged_stops_knows_the_upper_stops(params):
+    t1 = 0.5
+    assert engaged_stops(params, (t1, params.theta2_max_rad, params.theta3_max_rad)) == ("theta2_max", "theta3_max")
+    assert engaged_stops(params, (t1, params.alpha_parallel_rad - t1, params.theta3_max_rad)) == (
+        "parallelogram",
+        "theta3_max",
+    )
+
+
+@pytest.mark.parametrize(
+    ("contacts", "theta3"),
+    [((1,), "max"), ((1,), "free"), ((1, 3), "free"), ((1, 3), "max"), ((1, 2), "max")],
+    ids=["proximal-curled", "proximal-balanced", "proximal-distal", "proximal-distal-curled", "proximal-interm-curled"],
+)
+def test_case3_grasps_have_their_statics(params, contacts, theta3):
+    """Case-3 grasps (the proximal phalanx first) whose distal joint curled onto its upper
+    stop, or whose joints balance their springs off their stops, are statically
+    determinate: grasp_statics gives their contact forces instead of raising. With the
+    proximal phalanx alone it is the paper's deletion with the rocker's stop engaged."""
+    from glbench.mechanism.closing import ClosingResult, Contact
+    from glbench.mechanism.kinematics import crank_angle
+    from glbench.mechanism.statics import Stop, constrained_contact_forces
+
+    t1 = 45 * DEG
+    t3 = params.theta3_max_rad if theta3 == "max" else 30 * DEG
+    t2 = params.alpha_parallel_rad - t1 if 2 not in contacts else params.alpha_parallel_rad - t1 + 5 * DEG
+    theta = (t1, t2, t3)
+    arms = {1: 0.6 * params.l1_m, 2: 0.5 * params.l2_m, 3: 0.5 * params.l3_m}
+    result = ClosingResult(
+        3,
+        "enveloping",
+        t1,
+        theta,
+        float(crank_angle(params, *theta)),
+        tuple(Contact(i, arms[i], (0.0, 0.0)) for i in contacts),
+    )
+    out = grasp_statics(params, result, 20.0)
+    f = out.forces_n
+    assert all(f[i - 1] != 0.0 for i in contacts) and all(f[i - 1] == 0.0 for i in (1, 2, 3) if i not in contacts)
+    if contacts == (1,):
+        k = np.array([arms[1], 0.0, 0.0])
+        held = (Stop.PARALLELOGRAM, Stop.THETA3_MAX if theta3 == "max" else Stop.THETA3_HELD)
+        ref = constrained_contact_forces(params, 20.0, *theta, k, (True, False, False), held)
+        assert f[0] == pytest.approx(float(ref.forces_n[0]), rel=1e-12)

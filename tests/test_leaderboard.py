@@ -67,7 +67,8 @@ def test_merging_reports_adds_their_trials(reports):
     a = load_report(reports[0])
     board = build_leaderboard([("a", a), ("a again", a)])
     assert all(r["trials"] == 2 for r in board["rows"])
-    assert "—" not in render_markdown(board)
+    table = [line for line in render_markdown(board).splitlines() if line.startswith("| `")]
+    assert table and not any("—" in line for line in table)
 
 
 def test_reports_of_different_task_versions_are_not_merged(reports, tmp_path, capsys):
@@ -101,3 +102,84 @@ def test_make_bench_writes_a_valid_report_and_a_leaderboard_of_all_three_gripper
     assert {r["entry"].split("/")[0] for r in board["rows"]} == {"gl-robot", "robotiq-2f85-like", "parallel-jaw"}
     assert (out / "bench" / "leaderboard.md").read_text().count("\n|") >= 3
     assert (out / "mechanism.json").is_file()
+
+
+def _synthetic_report(trials: list[dict]) -> dict:
+    """A report of an enveloping pull-out task (baselines get no trials of it) and the
+    given trials: enough for the leaderboard, which reads only these keys."""
+    task = {
+        "name": "pull-env",
+        "version": 1,
+        "kind": "pullout",
+        "params": {
+            "grasp": "enveloping",
+            "direction": ["radial"],
+            "theta1_deg": [40.0],
+            "set_force_n": [150.0],
+            "baseline_gap_m": [0.05],
+            "cap_n": 300.0,
+        },
+        "repeats": 1,
+        "description": "",
+    }
+    entries = [
+        "gl-robot/model/current-limit",
+        "gl-robot/ms/force-feedback",
+        "gl-robot/oracle/force-feedback",
+        "gl-robot/ms-lstm/force-feedback",
+        "parallel-jaw/current-linear/current-limit",
+    ]
+    return {
+        "suite": "s",
+        "seed": 0,
+        "fidelity": "transmission",
+        "git_commit": None,
+        "glbench_version": "test",
+        "tasks": [task],
+        "entries": entries,
+        "trials": trials,
+    }
+
+
+def _trial(entry: str, outcome: str, figures: dict) -> dict:
+    point = {"grasp": "enveloping", "theta1_deg": 40.0, "set_force_n": 150.0, "direction": "radial"}
+    return {"task": "pull-env", "entry": entry, "point": point, "outcome": outcome, "figures": figures}
+
+
+def test_cells_tell_not_run_not_applicable_invalid_and_undefined_apart():
+    held = {"payload_n": 300.0, "payload_ratio": 2.0}
+    trials = [
+        _trial("gl-robot/model/current-limit", "success", held),
+        _trial("gl-robot/model/current-limit", "invalid_simulation", {"detail": "x"}),
+        _trial("gl-robot/ms/force-feedback", "invalid_simulation", {"detail": "x"}),
+        _trial("gl-robot/oracle/force-feedback", "not_held", {}),
+    ]  # ms-lstm: applicable but absent; the parallel jaw cannot envelop
+    board = build_leaderboard([("r", _synthetic_report(trials))])
+    status = {r["entry"]: r["status"]["pull-env.mean_payload"] for r in board["rows"]}
+    assert status == {
+        "gl-robot/model/current-limit": "value",
+        "gl-robot/ms/force-feedback": "invalid",
+        "gl-robot/oracle/force-feedback": "undefined",
+        "gl-robot/ms-lstm/force-feedback": "not_run",
+        "parallel-jaw/current-linear/current-limit": "not_applicable",
+    }
+    md = render_markdown(board)
+    row = {line.split("|")[1].strip(" `"): line for line in md.splitlines() if line.startswith("| `")}
+    assert "300.0 †" in row["gl-robot/model/current-limit"]
+    assert "invalid" in row["gl-robot/ms/force-feedback"]
+    assert "not run" in row["gl-robot/ms-lstm/force-feedback"]
+    assert "n/a" in row["parallel-jaw/current-linear/current-limit"]
+    assert "—" in row["gl-robot/oracle/force-feedback"]
+    assert "mean payload [N]: the dynamometer's largest reading" in md  # each column defined
+
+
+def test_the_readme_defines_every_headline_metric():
+    from glbench.bench.leaderboard import CELL_STATES, HEADLINES
+
+    readme = (ROOT / "README.md").read_text()
+    for kind, metrics in HEADLINES.items():
+        for m in metrics:
+            assert m.definition in readme, (kind, m.key)
+    for key, (mark, meaning) in CELL_STATES.items():
+        if key != "value":
+            assert f"`{mark}`: {meaning}" in readme, key

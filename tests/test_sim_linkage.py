@@ -41,13 +41,13 @@ def test_free_closing_keeps_the_distal_orientation():
 def _blocked_proximal_rig():
     """A fixed post under each proximal phalanx at θ1 = 45° (frictionless)."""
     rig = _free_rig(35.0)
-    from glbench.sim.fixtures import POST_LENGTH_M, POST_RADIUS_M, post_points
+    from glbench.sim.fixtures import POST_RADIUS_M, post_points
 
     posts = []
     for p in post_points(P, (45 * DEG, 45 * DEG, 0.0), [0.6 * P.l1_m], [1]):
         pos, orn = SIDEWAYS
         rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
-        posts.append(rig.world.add_cylinder(POST_RADIUS_M, POST_LENGTH_M, tuple(np.array(pos) + rot @ p), friction=0.0))
+        posts.append(rig.world.add_cylinder(POST_RADIUS_M, 0.05, tuple(np.array(pos) + rot @ p), friction=0.0))
     rig.obj = posts[0]
     return rig
 

@@ -18,13 +18,14 @@ from dataclasses import dataclass
 from glbench.control import CONTROLLER_NAMES, Controller, CurrentLimitClose, ForceFeedbackClose
 from glbench.driver.types import DriverReading
 from glbench.errors import ParameterError
-from glbench.sensing.base import Estimate, Estimator, GraspSetup
+from glbench.sensing.base import Estimate, Estimator, GraspSetup, LowPass
 
 __all__ = [
     "DEFAULT_ENTRIES",
     "ESTIMATORS",
     "GRIPPERS",
     "MODE_ESTIMATORS",
+    "ORACLE_RESPONSE_S",
     "Entry",
     "GripperInfo",
     "Oracle",
@@ -186,6 +187,14 @@ def parse_entry(name: str, field: str = "entry") -> Entry:
     return Entry(gripper, estimator, controller)
 
 
+ORACLE_RESPONSE_S = 5.0e-3
+"""The force sensor's output response, a first-order 5 ms (32 Hz) low-pass, as a
+strain-gauge amplifier's output filter. The oracle reads the instrument, not the solver:
+a contact force that jumps for a step or two (a stop or a pad settling) is not what a
+sensor reports, and a force-feedback close that stopped on one such jump held a 100 N
+squeeze at 77 N (measured at ``transmission``)."""
+
+
 class Oracle:
     """The ground-truth force, as an estimator: the upper bound of every entry.
 
@@ -197,10 +206,11 @@ class Oracle:
 
     def __init__(self, truth_force_n: Callable[[], float]) -> None:
         self._truth = truth_force_n
+        self._response = LowPass(ORACLE_RESPONSE_S)
 
     def update(self, reading: DriverReading) -> Estimate:
-        """The sensor's force now (the reading is ignored)."""
-        return Estimate(reading.t, self._truth())
+        """The sensor's force now, through its response (the reading gives the time)."""
+        return Estimate(reading.t, self._response.update(reading.t, self._truth()))
 
     def current_for_force(self, force_n: float) -> None:
         """The oracle cannot say what current gives a force."""

@@ -4,7 +4,9 @@ Markdown table.
 
 Reports are merged only if every task they share has the same version and spec: a
 task whose protocol changed is a different experiment. A metric is computed over the
-merged trials of a task and entry; a cell is empty where the entry did not run the task.
+merged trials of a task and entry. Every cell has a status (:data:`CELL_STATES`): a
+value, or why there is none — the task does not apply to the entry, it was not run, its
+trials were all invalid simulations, or they ran and left nothing to measure.
 """
 
 from __future__ import annotations
@@ -14,18 +16,38 @@ import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from glbench import __version__
 from glbench.errors import GLBenchError
 
-__all__ = ["HEADLINES", "LeaderboardError", "build_leaderboard", "render_markdown", "write_leaderboard"]
+__all__ = [
+    "CELL_STATES",
+    "HEADLINES",
+    "CellStatus",
+    "LeaderboardError",
+    "build_leaderboard",
+    "render_markdown",
+    "write_leaderboard",
+]
 
 SCHEMA_ID = "glbench.leaderboard/1"
 
 
 class LeaderboardError(GLBenchError):
     """Reports that cannot be merged."""
+
+
+CellStatus = Literal["value", "undefined", "invalid", "not_run", "not_applicable"]
+CELL_STATES: dict[CellStatus, tuple[str, str]] = {
+    "value": ("", "the metric over the entry's valid trials of the task"),
+    "undefined": ("—", "trials ran and are valid, but none gives the figure (e.g. no object held)"),
+    "invalid": ("invalid", "every trial of the task ended as an invalid simulation"),
+    "not_run": ("not run", "the task applies to the entry, but the merged reports hold none of its trials"),
+    "not_applicable": ("n/a", "the task gives the entry no trials (e.g. a baseline cannot envelop)"),
+}
+"""Each cell status: how the Markdown table shows it, and what it means. A value whose
+trials include invalid simulations (left out of it) is marked †."""
 
 
 @dataclass(frozen=True)
@@ -36,11 +58,13 @@ class Metric:
         key: short name.
         label: the column header, with its unit.
         compute: trials (of one task and entry) → value, or None if undefined.
+        definition: what the figure is, in a sentence.
     """
 
     key: str
     label: str
     compute: Callable[[list[dict[str, Any]]], float | None]
+    definition: str
 
 
 def _rate(trials: list[dict[str, Any]]) -> float | None:
@@ -95,37 +119,129 @@ def _size(mode: str | None, how: str) -> Callable[[list[dict[str, Any]]], float 
 
 
 HEADLINES: dict[str, tuple[Metric, ...]] = {
-    "pick-lift": (Metric("lift_rate", "lifted [fraction]", _lift_rate),),
+    "pick-lift": (
+        Metric(
+            "lift_rate",
+            "lifted [fraction]",
+            _lift_rate,
+            "of the objects that should lift, the share lifted (held point up 90 % of the lift, off the table, "
+            "after hold and shake)",
+        ),
+    ),
     "pullout": (
-        Metric("success_rate", "held [fraction]", _rate),
-        Metric("mean_payload", "mean payload [N]", _figure("payload_n", "mean")),
-        Metric("mean_ratio", "mean payload/F_set [-]", _figure("payload_ratio", "mean")),
+        Metric(
+            "success_rate", "held [fraction]", _rate, "the share of grasps that held the object once the fixture let go"
+        ),
+        Metric(
+            "mean_payload",
+            "mean payload [N]",
+            _figure("payload_n", "mean"),
+            "the dynamometer's largest reading before the slip (or its cap), over the held grasps",
+        ),
+        Metric(
+            "mean_ratio",
+            "mean payload/F_set [-]",
+            _figure("payload_ratio", "mean"),
+            "payload over the set force (the paper's Tables VI-VII: 0.497 radial, 0.621 axial, parallel mode)",
+        ),
     ),
     "mode-switch": (
-        Metric("mean_model_dev", "mean |θ1 sim−model| [deg]", _figure("model_deviation_deg", "mean_abs")),
-        Metric("mean_pred_err", "mean |θ1 predicted−sim| [deg]", _figure("prediction_error_deg", "mean_abs")),
-        Metric("max_pred_err", "max |θ1 predicted−sim| [deg]", _figure("prediction_error_deg", "max")),
+        Metric(
+            "mean_model_dev",
+            "mean |θ1 sim−model| [deg]",
+            _figure("model_deviation_deg", "mean_abs"),
+            "the simulated critical θ1 against the mechanism model's (the physics, not the estimator)",
+        ),
+        Metric(
+            "mean_pred_err",
+            "mean |θ1 predicted−sim| [deg]",
+            _figure("prediction_error_deg", "mean_abs"),
+            "the estimator's critical θ1 against the simulated one (the paper's Table II: within 0.7° at 60 rpm)",
+        ),
+        Metric(
+            "max_pred_err",
+            "max |θ1 predicted−sim| [deg]",
+            _figure("prediction_error_deg", "max"),
+            "the largest such error (the paper: 1.3°)",
+        ),
     ),
     "max-force": (
-        Metric("max_normal", "max normal [N]", lambda ts: _max_in(ts, "normal")),
-        Metric("max_radial", "max radial [N]", lambda ts: _max_in(ts, "radial")),
-        Metric("max_axial", "max axial [N]", lambda ts: _max_in(ts, "axial")),
+        Metric(
+            "max_normal",
+            "max normal [N]",
+            lambda ts: _max_in(ts, "normal"),
+            "the force sensor's reading at the drive's full current, the best pose (Fig. 15, Table V)",
+        ),
+        Metric(
+            "max_radial",
+            "max radial [N]",
+            lambda ts: _max_in(ts, "radial"),
+            "the radial pull-out payload at full current (capped by the task)",
+        ),
+        Metric(
+            "max_axial",
+            "max axial [N]",
+            lambda ts: _max_in(ts, "axial"),
+            "the axial pull-out payload at full current (capped by the task)",
+        ),
     ),
     "ring": (
-        Metric("success_rate", "in band [fraction]", _rate),
-        Metric("mean_ring_dev", "mean |F_ring−F_set| [N]", _figure("ring_force_deviation_n", "mean_abs_all")),
+        Metric(
+            "success_rate", "in band [fraction]", _rate, "the share of squeezes whose ring deflection fell in its band"
+        ),
+        Metric(
+            "mean_ring_dev",
+            "mean |F_ring−F_set| [N]",
+            _figure("ring_force_deviation_n", "mean_abs_all"),
+            "the force the ring's deflection implies, against the set force",
+        ),
     ),
     "size-range": (
-        Metric("thinnest_parallel", "thinnest held, parallel [mm]", _size("parallel", "min")),
-        Metric("largest_parallel", "largest held, parallel [mm]", _size("parallel", "max")),
-        Metric("largest_enveloping", "largest held, enveloping [mm]", _size("enveloping", "max")),
+        Metric(
+            "thinnest_parallel",
+            "thinnest held, parallel [mm]",
+            _size("parallel", "min"),
+            "the thinnest plate held in parallel mode (the paper: a 1.85 mm coin)",
+        ),
+        Metric(
+            "largest_parallel",
+            "largest held, parallel [mm]",
+            _size("parallel", "max"),
+            "the widest object held in parallel mode",
+        ),
+        Metric(
+            "largest_enveloping",
+            "largest held, enveloping [mm]",
+            _size("enveloping", "max"),
+            "the largest cylinder held enveloped (the paper: a 125 mm cube)",
+        ),
     ),
     "squeeze": (
-        Metric("success_rate", "held [fraction]", _rate),
-        Metric("mean_abs_dev", "mean |F−F_set| [N]", _figure("abs_deviation_n", "mean")),
-        Metric("max_abs_dev", "max |F−F_set| [N]", _figure("abs_deviation_n", "max")),
-        Metric("mean_rate", "mean |F−F_set|/F_set [%]", lambda ts: _pct(_figure("deviation_rate", "mean")(ts))),
-        Metric("mean_abs_est", "mean |F̂−F| [N]", _figure("estimate_error_n", "mean_abs")),
+        Metric("success_rate", "held [fraction]", _rate, "the share of squeezes that pressed the sensor"),
+        Metric(
+            "mean_abs_dev",
+            "mean |F−F_set| [N]",
+            _figure("abs_deviation_n", "mean"),
+            "the force sensor's reading against the set force (the paper's Table III: under 1.71 N)",
+        ),
+        Metric(
+            "max_abs_dev",
+            "max |F−F_set| [N]",
+            _figure("abs_deviation_n", "max"),
+            "the largest such deviation (the paper: 6.5 N)",
+        ),
+        Metric(
+            "mean_rate",
+            "mean |F−F_set|/F_set [%]",
+            lambda ts: _pct(_figure("deviation_rate", "mean")(ts)),
+            "the deviation as a share of the set force (the paper: 1.6 %; multi-point 2.15 %)",
+        ),
+        Metric(
+            "mean_abs_est",
+            "mean |F̂−F| [N]",
+            _figure("estimate_error_n", "mean_abs"),
+            "the estimator's force against the sensor's (the sensing error, whatever the controller did)",
+        ),
     ),
 }
 """The headline metrics of each task kind."""
@@ -170,13 +286,24 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
     rows = []
     for entry in sorted(entries):
         values: dict[str, float | None] = {}
+        status: dict[str, CellStatus] = {}
+        invalid: dict[str, int] = {}
         for col in columns:
+            key = f"{col['task']}.{col['metric']}"
             ts = trials.get((col["task"], entry), [])
             metric = next(m for m in HEADLINES[specs[col["task"]]["kind"]] if m.key == col["metric"])
             value = metric.compute(ts) if ts else None
-            values[f"{col['task']}.{col['metric']}"] = None if value is None or not math.isfinite(value) else value
+            values[key] = None if value is None or not math.isfinite(value) else value
+            bad = sum(t["outcome"] == "invalid_simulation" for t in ts)
+            invalid[key] = bad
+            if values[key] is not None:
+                status[key] = "value"
+            elif not ts:
+                status[key] = "not_run" if _applies(specs[col["task"]], entry) else "not_applicable"
+            else:
+                status[key] = "invalid" if bad == len(ts) else "undefined"
         n = sum(len(trials.get((name, entry), [])) for name in specs)
-        rows.append({"entry": entry, "trials": n, "values": values})
+        rows.append({"entry": entry, "trials": n, "values": values, "status": status, "invalid_trials": invalid})
     return {
         "schema": SCHEMA_ID,
         "glbench_version": __version__,
@@ -192,17 +319,34 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
             for source, r in reports
         ],
         "tasks": {name: specs[name]["version"] for name in sorted(specs)},
+        "kinds": {name: specs[name]["kind"] for name in sorted(specs)},
         "columns": columns,
         "rows": rows,
     }
 
 
-def _cell(value: float | None, metric: str) -> str:
-    if value is None:
-        return "—"
-    if metric in ("success_rate", "lift_rate", "mean_ratio"):
-        return f"{value:.2f}"
-    return f"{value:.1f}"
+def _applies(task: dict[str, Any], entry: str) -> bool:
+    """Whether ``task``'s kind gives ``entry`` any trial (an entry or kind this glbench
+    does not know is taken to apply).
+    """
+    from glbench.bench.entries import parse_entry
+    from glbench.bench.kinds import KINDS
+
+    kind = KINDS.get(task["kind"])
+    try:
+        parsed = parse_entry(entry)
+    except GLBenchError:
+        return True
+    return kind is None or bool(kind.points(task["params"], parsed))
+
+
+def _cell(row: dict[str, Any], key: str, metric: str) -> str:
+    status: CellStatus = row["status"][key]
+    value = row["values"][key]
+    if status != "value" or value is None:
+        return CELL_STATES[status][0]
+    text = f"{value:.2f}" if metric in ("success_rate", "lift_rate", "mean_ratio") else f"{value:.1f}"
+    return text + (" †" if row["invalid_trials"][key] else "")
 
 
 def render_markdown(board: dict[str, Any]) -> str:
@@ -214,8 +358,16 @@ def render_markdown(board: dict[str, Any]) -> str:
         "|" + "|".join(["---"] * 2 + ["---:"] * len(cols)) + "|",
     ]
     for row in board["rows"]:
-        cells = [_cell(row["values"][f"{c['task']}.{c['metric']}"], c["metric"]) for c in cols]
+        cells = [_cell(row, f"{c['task']}.{c['metric']}", c["metric"]) for c in cols]
         lines.append("| " + " | ".join([f"`{row['entry']}`", str(row["trials"]), *cells]) + " |")
+    kinds = board.get("kinds", {})
+    defined: dict[str, str] = {}
+    for c in cols:
+        metric = next((m for m in HEADLINES.get(kinds.get(c["task"], ""), ()) if m.key == c["metric"]), None)
+        if metric is not None:
+            defined.setdefault(metric.label, metric.definition)
+    legend = [f"- `{mark}`: {meaning}" for mark, meaning in (v for k, v in CELL_STATES.items() if k != "value")]
+    legend.append("- `†`: some of the task's trials ended as invalid simulations and are left out of the value.")
     sources = ", ".join(f"{r['suite']} (seed {r['seed']}, {r['fidelity']})" for r in board["reports"])
     versions = ", ".join(f"{k} v{v}" for k, v in board["tasks"].items())
     return "\n".join(
@@ -228,6 +380,14 @@ def render_markdown(board: dict[str, Any]) -> str:
             "",
             "`oracle` entries close on the force sensor's own reading: an upper bound, not a gripper's sensing.",
             "A set force outside a gripper's specified range counts as not held.",
+            "",
+            "Cells:",
+            "",
+            *legend,
+            "",
+            "Metrics:",
+            "",
+            *(f"- {label}: {text}." for label, text in defined.items()),
             "",
         ]
     )

@@ -34,6 +34,7 @@ from glbench.sim.world import World
 __all__ = [
     "BLOCK_FRICTION",
     "PULL_SOLVER_ITERATIONS",
+    "TOUCH_CHECK_S",
     "GLPinch",
     "PullBench",
     "PullResult",
@@ -69,6 +70,8 @@ HELD_WINDOW_S = 0.2
 """An object still moving faster than 5 mm/s over the release's last 0.2 s is not held:
 payload 0 (an ejected cylinder leaves at ~20 mm/s; a held block creeps under 1 mm/s,
 a little more under a 600 N pinch at 200 solver iterations)."""
+TOUCH_CHECK_S = 0.01
+"""How often the grasp phase looks for a contact (ground truth, for the outcome only)."""
 PULL_SOLVER_ITERATIONS = 200
 """Static friction under a slow pull needs ≥ 200 solver iterations: at 50 the held object
 creeps and slips 16–76 % early (measured, ``tests/test_instruments.py``)."""
@@ -304,6 +307,8 @@ class PullResult:
         payload_n: the dynamometer's largest reading before the slip [N] (the cap if it
             did not slip).
         slipped: whether the object slipped before the cap.
+        touched: whether the grasp ever pressed on the object before the fixture let go
+            (ground truth, read every :data:`TOUCH_CHECK_S`).
     """
 
     normal_force_n: float
@@ -311,6 +316,7 @@ class PullResult:
     mode: str
     payload_n: float
     slipped: bool
+    touched: bool
 
 
 def run_pull(
@@ -334,9 +340,13 @@ def run_pull(
     reading = rig.read()
     estimate = estimator.update(reading)
     holder = Holder(rig.world, bench.obj)
-    for _ in range(round(grasp_s / dt)):
+    check_every = max(1, round(TOUCH_CHECK_S / dt))
+    touched = False
+    for i in range(round(grasp_s / dt)):
         estimate = estimator.update(reading)
         reading = rig.tick(controller.step(reading, estimate))
+        if not touched and i % check_every == check_every - 1:
+            touched = bench.normal_force_n() > 0.0
     # the fixture lets go; the grasp alone must hold the object (it may reseat) for
     # RELEASE_S, and be at rest, before the pull
     holder.release()
@@ -351,7 +361,7 @@ def run_pull(
     normal, mode = bench.normal_force_n(), bench.mode()
     after = np.array(pb.getBasePositionAndOrientation(bench.obj, physicsClientId=rig.world.client)[0])
     if float(np.linalg.norm(after - before)) > HELD_SPEED_M_S * HELD_WINDOW_S or normal <= 0.0:
-        return PullResult(normal, estimate.force_n, mode, 0.0, True)
+        return PullResult(normal, estimate.force_n, mode, 0.0, True, touched)
     pos, orn = bench.T_hand_to_world
     rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
     d_hand = bench.radial_hand if direction == "radial" else bench.axial_hand
@@ -366,4 +376,4 @@ def run_pull(
             break
     slipped = gauge.slip_force_n is not None and gauge.slip_force_n < cap_n
     payload = gauge.slip_force_n if slipped and gauge.slip_force_n is not None else min(gauge.max_reading_n, cap_n)
-    return PullResult(normal, estimate.force_n, mode, payload, slipped)
+    return PullResult(normal, estimate.force_n, mode, payload, slipped, True)

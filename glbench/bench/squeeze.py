@@ -82,9 +82,8 @@ def _gl_robot_bench(theta1_deg: float, speed_rpm: float, fidelity: str, seed: in
     from glbench.mechanism.workspace import parallel_gap
     from glbench.sim.agreement import pinch_rig
     from glbench.sim.instruments import ForceSensor, quantise
-    from glbench.sim.settings import settings_for
 
-    rig = pinch_rig(theta1_deg, settings=settings_for(fidelity), seed=seed, noise=True)
+    rig = pinch_rig(theta1_deg, fidelity=fidelity, seed=seed, noise=True)
     assert rig.obj is not None
     gap = float(parallel_gap(rig.robot.params, math.radians(theta1_deg)))
 

@@ -153,6 +153,21 @@ class MotorDriver:
         """Nut speed [m/s]."""
         return self._speed * self.gripper.lead_screw_pitch_m / (2.0 * math.pi)
 
+    @property
+    def current_limit_a(self) -> float:
+        """The current limit in force [A] (the command's, at most the driver's own)."""
+        return min(self._command.current_limit_a, self.motor.max_current_a)
+
+    def push_capacity_n(self, current_a: float, released_nm: float = 0.0) -> float:
+        """The largest axial force [N] the motor can push the nut with through the
+        screw at winding current ``current_a``, plus ``released_nm`` of torque the rotor
+        gives up as it slows (J·dω/dt): the driving balance
+        k_t·i + released − T_c = F·(p/2π) + F·r·(tan(λ + ρ') − tan λ), solved for F.
+        """
+        m = self.motor
+        per_n = self.gripper.lead_screw_pitch_m / (2.0 * math.pi) + self._friction_per_n
+        return max(0.0, m.torque_constant_nm_per_a * current_a + released_nm - m.coulomb_friction_nm) / per_n
+
     # --- the driver's interface ----------------------------------------------------------
     def apply(self, command: DriverCommand) -> None:
         """Take a new set-point."""

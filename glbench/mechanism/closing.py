@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from glbench.errors import KinematicsError, ParameterError
 from glbench.mechanism.kinematics import crank_angle, parallel_joints
 from glbench.mechanism.params import PHALANX_NAMES, GLRobotParams
-from glbench.mechanism.statics import ConstrainedStatics, constrained_contact_forces, transmission_ic
+from glbench.mechanism.statics import ConstrainedStatics, Stop, constrained_contact_forces, transmission_ic
 from glbench.mechanism.validation import parallel_theta1_range
 from glbench.mechanism.workspace import PadFaces, finger_to_hand, hand_to_finger, pad_faces
 
@@ -460,22 +460,32 @@ def close_on(
 
 
 def engaged_stops(params: GLRobotParams, theta: tuple[float, float, float], tol_rad: float = 1e-9) -> tuple[str, ...]:
-    """The stops of :data:`glbench.mechanism.statics.STOP_GRADIENTS` that ``theta`` rests on."""
+    """The stops of :data:`glbench.mechanism.statics.STOP_GRADIENTS` that ``theta`` rests
+    on: the rocker plate or one of θ2's stops, and one of θ3's.
+    """
     t1, t2, t3 = theta
     out = []
     if abs(t1 + t2 - params.alpha_parallel_rad) <= tol_rad:
-        out.append("parallelogram")
+        out.append(Stop.PARALLELOGRAM)
     elif abs(t2 - params.theta2_min_rad) <= tol_rad:
-        out.append("theta2_min")
+        out.append(Stop.THETA2_MIN)
+    elif abs(t2 - params.theta2_max_rad) <= tol_rad:
+        out.append(Stop.THETA2_MAX)
     if abs(t3 - params.theta3_min_rad) <= tol_rad:
-        out.append("theta3_min")
+        out.append(Stop.THETA3_MIN)
+    elif abs(t3 - params.theta3_max_rad) <= tol_rad:
+        out.append(Stop.THETA3_MAX)
     return tuple(out)
 
 
 def grasp_statics(params: GLRobotParams, result: ClosingResult, tau_a_nm: float) -> ConstrainedStatics:
     """Contact forces and stop reactions of a closed grasp at crank torque τa: the power
     balance over the motions its engaged stops allow
-    (:func:`glbench.mechanism.statics.constrained_contact_forces`).
+    (:func:`glbench.mechanism.statics.constrained_contact_forces`). A contact pushes its
+    phalanx's joint open, so an upper stop under a touching phalanx carries nothing. A
+    joint off its stops whose phalanx does not touch (case 3: its spring balances the
+    actuator) is held, so that its phalanx's row and column drop out as in the paper's
+    deletion (Eq. 34).
 
     Raises:
         SingularConfigurationError: if the grasp is not statically determinate (as many
@@ -485,6 +495,16 @@ def grasp_statics(params: GLRobotParams, result: ClosingResult, tau_a_nm: float)
     for c in result.contacts:
         k[c.phalanx - 1] = c.arm_m
     mask = result.phalanges_in_contact
-    return constrained_contact_forces(
-        params, tau_a_nm, *result.theta_rad, k, mask, engaged_stops(params, result.theta_rad)
-    )
+    stops = list(engaged_stops(params, result.theta_rad))
+    # a contact on a phalanx pushes its joint open, off an upper stop it reached
+    for phalanx, upper in ((2, Stop.THETA2_MAX), (3, Stop.THETA3_MAX)):
+        if mask[phalanx - 1] and upper in stops:
+            stops.remove(upper)
+    on_stop = {2: any(s in stops for s in (Stop.PARALLELOGRAM, Stop.THETA2_MIN, Stop.THETA2_MAX)),
+               3: any(s in stops for s in (Stop.THETA3_MIN, Stop.THETA3_MAX))}  # fmt: skip
+    free = 3 - len(stops)
+    for joint, held in ((3, Stop.THETA3_HELD), (2, Stop.THETA2_HELD)):
+        if free > sum(mask) and not mask[joint - 1] and not on_stop[joint]:
+            stops.append(held)
+            free -= 1
+    return constrained_contact_forces(params, tau_a_nm, *result.theta_rad, k, mask, tuple(stops))

@@ -243,10 +243,17 @@ STOP_GRADIENTS: dict[str, tuple[float, float, float]] = {
     "parallelogram": (1.0, 1.0, 0.0),  # rocker plate: θ1 + θ2 ≥ α_parallel
     "theta3_min": (0.0, 0.0, 1.0),  # distal rests straight: θ3 ≥ 0
     "theta2_min": (0.0, 1.0, 0.0),  # θ2 ≥ 0
+    "theta2_max": (0.0, -1.0, 0.0),  # θ2 ≤ θ2max
+    "theta3_max": (0.0, 0.0, -1.0),  # θ3 ≤ θ3max
     "theta1_fixed": (1.0, 0.0, 0.0),  # proximal held (e.g. blocked by an obstacle)
+    "theta2_held": (0.0, 1.0, 0.0),  # intermediate joint in spring equilibrium, off its stops
+    "theta3_held": (0.0, 0.0, 1.0),  # distal joint in spring equilibrium, off its stops
 }
 """Stops by name, and the sign in which each one's reaction acts (+1: pushes the
-coordinate up). ``theta1_fixed`` is bilateral."""
+coordinate up). ``theta1_fixed`` and the ``*_held`` constraints are bilateral: a held
+joint is one whose spring balances the actuator with no contact on its phalanx (case 3,
+section II-C); holding it leaves the contact forces of Eq. 34 with that phalanx's row and
+column deleted, and its reaction is the imbalance at another τa."""
 
 
 class Stop:
@@ -255,7 +262,11 @@ class Stop:
     PARALLELOGRAM = "parallelogram"
     THETA3_MIN = "theta3_min"
     THETA2_MIN = "theta2_min"
+    THETA2_MAX = "theta2_max"
+    THETA3_MAX = "theta3_max"
     THETA1_FIXED = "theta1_fixed"
+    THETA2_HELD = "theta2_held"
+    THETA3_HELD = "theta3_held"
 
 
 @dataclass(frozen=True)

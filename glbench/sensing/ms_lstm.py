@@ -22,12 +22,14 @@ The force (one finger's summed normal force on the object):
   and θ3 from the actuator position (the crank angle from the encoder through the
   lead screw and slider-crank, then the actuation loop closed with θ1, θ2 locked:
   :func:`~glbench.mechanism.kinematics.theta3_from_actuator`), and the proximal contact
-  force of Eq. 34 with the intermediate and distal phalanges out of contact (the
-  paper's row-and-column deletion) and τa from the current — the proximal contact
-  arm k1 where a cylinder of the set-up's width, on the centreline, touches the
-  proximal phalanx at the switch angle. In the simulator the wrap that follows a
-  switch is a proximal-only grasp up to ~1.5 A (measured on the 30°–50° cylinders:
-  θ3 reaches 11–14° and the distal does not touch); a distal contact is not modelled.
+  force with the intermediate and distal phalanges out of contact and τa from the
+  current. That force is the power balance over the one motion the grasp leaves
+  (:func:`~glbench.mechanism.statics.constrained_contact_forces`): θ1 turning with the
+  intermediate kept on the rocker plate's stop (θ̇2 = −θ̇1) and θ3 held where the
+  loop puts it — not the paper's row-and-column deletion, which ignores the stop and
+  leaves θ1 turning alone. The proximal contact arm k1 is where a cylinder of the
+  set-up's width, on the centreline, touches the proximal phalanx at the switch
+  angle. A contact on the intermediate or distal phalanx is not modelled.
 
 The force is affine in the current at each crank angle; at the switch the estimator
 tabulates the two coefficients over the crank's remaining travel, so that a tick costs
@@ -225,7 +227,7 @@ class EnvelopingForce:
         last = int(np.argmin(ok)) if not ok.all() else samples
         grid, theta3 = grid[: max(last, 1)], np.maximum(theta3[: max(last, 1)], params.theta3_min_rad)
         k = np.array([self.k1_m, 0.0, 0.0])
-        stops = (Stop.PARALLELOGRAM, Stop.THETA3_MIN)  # θ3 held where the loop puts it
+        stops = (Stop.PARALLELOGRAM, Stop.THETA3_HELD)  # θ3 held where the loop puts it
 
         def f1(tau_a: np.ndarray) -> np.ndarray:
             out = constrained_contact_forces(

@@ -61,7 +61,8 @@ def pinch_rig(
 ) -> GripperRig:
     """GL-Robot with a sliding fixture whose posts touch both distal midpoints (k3 = L3/2,
     the paper's force-sensor protocol, Fig. 10-A) when the fingers reach θ1 in parallel
-    mode; the fingers start ``start_offset_deg`` open of it.
+    mode; the fingers start ``start_offset_deg`` open of it. ``settings`` (by default
+    ``fidelity``'s) must be settings of ``fidelity``.
     """
     world = World(settings or settings_for(fidelity), seed=seed, table=False)
     t1 = theta1_deg * _DEG

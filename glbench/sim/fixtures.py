@@ -31,9 +31,12 @@ __all__ = [
 ]
 
 POST_RADIUS_M = 0.004
-"""Radius of a post: thin enough to give a point contact, thick enough not to tunnel."""
-POST_LENGTH_M = 0.05
-"""Longer than the phalanges are wide (20 mm), so a post spans the pad."""
+"""Radius of a post's ball tip, the only part that touches: a point contact where the
+paper's force sensor presses (k3 = L3/2, Fig. 10-A), small enough for a point, large
+enough not to tunnel. Ball tips rather than rods across the pad: a rod lying on a pad is
+a line contact whose manifold points Bullet drops and adds back as the pad slides along
+it, and each exchange jolted the grip (±15 N at a 120 N squeeze at ``transmission``,
+±5 N with balls; measured)."""
 
 
 def pad_point_hand(
@@ -122,7 +125,8 @@ class CentredSlide:
 
 
 class SlidingPosts(CentredSlide):
-    """Posts on one rigid body that slides freely along the hand's x axis.
+    """Ball-tipped posts (:data:`POST_RADIUS_M`) on one rigid body that slides freely
+    along the hand's x axis.
 
     Args:
         world: the world.
@@ -140,15 +144,12 @@ class SlidingPosts(CentredSlide):
         rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
         centre_hand = np.mean(np.asarray(points_hand_m), axis=0)
         centre = np.array(pos) + rot @ centre_hand
-        # posts along the hand's y axis (the joint axes); the slide along the hand's x axis
-        post_orn = pb.multiplyTransforms((0, 0, 0), orn, (0, 0, 0), pb.getQuaternionFromEuler([-np.pi / 2, 0, 0]))[1]
+        # the ball tips where the pads are met; the slide along the hand's x axis
         n = len(points_hand_m)
         shape = pb.createCollisionShapeArray(
-            [pb.GEOM_CYLINDER] * n,
+            [pb.GEOM_SPHERE] * n,
             radii=[POST_RADIUS_M] * n,
-            lengths=[POST_LENGTH_M] * n,
             collisionFramePositions=[list(rot @ (p - centre_hand)) for p in points_hand_m],
-            collisionFrameOrientations=[list(post_orn)] * n,
             physicsClientId=c,
         )
         self.body = slide_body(world, shape, centre, rot @ np.array([1.0, 0.0, 0.0]), mass_kg)

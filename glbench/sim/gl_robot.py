@@ -21,7 +21,7 @@ import numpy as np
 import pybullet as pb
 
 from glbench.description.gl_robot import ASSET_DIR, FINGERS, LOOPS_NAME, URDF_NAME, urdf_joint_positions
-from glbench.errors import InvalidSimulation
+from glbench.errors import InvalidSimulation, ParameterError
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.params import PHALANX_NAMES
 from glbench.sim.world import World, name_maps
@@ -64,7 +64,8 @@ class GLRobotBody:
     settings of its links, and the pads' frames.
     """
 
-    fidelity = ""
+    fidelity: str = ""
+    """The fidelity of the subclass (the settings of its world must name it)."""
 
     def __init__(
         self,
@@ -74,6 +75,12 @@ class GLRobotBody:
         T_flange_to_world: Pose,
         body: int | None,
     ) -> None:
+        if world.settings.fidelity != self.fidelity:
+            raise ParameterError(
+                "fidelity",
+                f"a {self.fidelity!r} GL-Robot in a world of {world.settings.fidelity!r} settings: "
+                "build the world with settings_for(fidelity)",
+            )
         self.world = world
         self.params = params
         c = world.client

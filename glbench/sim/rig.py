@@ -2,22 +2,39 @@
 together at the control rate (DESIGN §3).
 
 Each :meth:`GripperRig.tick`: the driver advances against the nut force the physics
-measured, the nut follows the motor shaft, the springs act, the world steps. What a
-controller sees comes from :meth:`GripperRig.read` only.
+measured, the nut follows the motor shaft, the springs act, the world steps; a nut that
+carries more than the motor can push while it drives ends the trial
+(:class:`DriveForceCheck`). What a controller sees comes from :meth:`GripperRig.read`
+only.
 """
 
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Sequence
 from typing import Protocol
 
 from glbench.driver import DriverCommand, DriverReading, MotorDriver
+from glbench.errors import InvalidSimulation
 from glbench.sim.gl_robot import GLRobotBody
 from glbench.sim.truth import TruthSample, sample_truth
 from glbench.sim.world import World
 
-__all__ = ["Actor", "GripperRig"]
+__all__ = [
+    "DRIVE_FORCE_TOLERANCE",
+    "DRIVE_FORCE_WINDOW_S",
+    "Actor",
+    "DriveForceCheck",
+    "GripperRig",
+]
+
+DRIVE_FORCE_WINDOW_S = 0.020
+"""The window over which the nut force is compared with what the drive can push: the
+drive train's period, 2π·√(2000 kg / 2e8 N/m) = 20 ms (the rotor's reflected inertia
+against a Tr8 nut's axial stiffness; see ``SimSettings.nut_force_filter_s``)."""
+DRIVE_FORCE_TOLERANCE = 0.05
+"""The nut force may exceed the drive's capacity by 5 % over such a window."""
 
 
 class Actor(Protocol):
@@ -26,6 +43,77 @@ class Actor(Protocol):
     def before_step(self) -> None:
         """Set this step's forces or motor commands."""
         ...
+
+
+class DriveForceCheck:
+    """The physics may not push the nut harder than the motor can.
+
+    While the motor drives the nut — its rotor turning forward through a whole
+    :data:`DRIVE_FORCE_WINDOW_S` window — the mean of the physics' nut force over the
+    window is at most (1 + :data:`DRIVE_FORCE_TOLERANCE`) × what the screw can transmit
+    at the drive's current limit, the rotor's slowing over the window included
+    (:meth:`MotorDriver.push_capacity_n`). A self-locked screw (the rotor at rest) holds
+    any load: it is not checked. A motor that drives on into a contact it has not felt,
+    or a solver that drops a contact and lets it turn on, pushes the grip past what the
+    drive could make: that trial is invalid.
+
+    Args:
+        driver: the motor driver (its plant's state is read, never its readings).
+        timestep_s: the control period [s].
+        lag_s: the drive train's lag between the nut's force and the rotor's
+            (``SimSettings.nut_force_filter_s``): a force rising over the window leads
+            what the rotor felt by lag × rise / window, and that is allowed.
+    """
+
+    def __init__(self, driver: MotorDriver, timestep_s: float, lag_s: float = 0.0) -> None:
+        self.driver = driver
+        self.dt = timestep_s
+        self.lag_s = lag_s
+        self.window = max(1, round(DRIVE_FORCE_WINDOW_S / timestep_s))
+        self._forces: deque[float] = deque()
+        self._sum_n = 0.0
+        self._speed_at_start: deque[float] = deque()  # the rotor's speed before each step
+        self._speed = 0.0
+
+    def update(self, nut_force_n: float) -> None:
+        """Take the last step's nut force [N] (the physics'), with the rotor's motion in
+        that step.
+
+        Raises:
+            InvalidSimulation: ``drive_force``, naming the forces and the window.
+        """
+        before, after = self._speed, self.driver.shaft_speed_rad_s
+        self._speed = after
+        if before <= 0.0 or after <= 0.0:  # the rotor stood or turned back: a new run starts
+            self._forces.clear()
+            self._speed_at_start.clear()
+            self._sum_n = 0.0
+            return
+        self._forces.append(nut_force_n)
+        self._speed_at_start.append(before)
+        self._sum_n += nut_force_n
+        if len(self._forces) > self.window:
+            self._sum_n -= self._forces.popleft()
+            self._speed_at_start.popleft()
+        if len(self._forces) < self.window:
+            return
+        mean_force = self._sum_n / self.window
+        limit = self.driver.current_limit_a
+        if mean_force <= self.driver.push_capacity_n(limit):
+            return  # the common case, decided without the rotor's slowing
+        slowing = max(0.0, self._speed_at_start[0] - after) / (self.window * self.dt)
+        capacity = self.driver.push_capacity_n(limit, self.driver.motor.rotor_inertia_kg_m2 * slowing)
+        # the drive train passes a rising force on with its lag τ: over the window the
+        # nut leads what the rotor felt by τ·(rise)/window
+        lag = self.lag_s * max(0.0, self._forces[-1] - self._forces[0]) / (self.window * self.dt)
+        if mean_force > (1.0 + DRIVE_FORCE_TOLERANCE) * capacity + lag:
+            raise InvalidSimulation(
+                "drive_force",
+                f"the nut carried {mean_force:.0f} N while the motor drove it, over "
+                f"{DRIVE_FORCE_WINDOW_S * 1e3:.0f} ms to t = {self.driver.read().t:.3f} s; "
+                f"the screw can transmit {capacity:.0f} N at {limit:.2f} A "
+                f"(tolerance {DRIVE_FORCE_TOLERANCE:.0%})",
+            )
 
 
 class GripperRig:
@@ -52,6 +140,7 @@ class GripperRig:
         self.driver = driver
         self.obj = obj
         self._nut_force_n = 0.0
+        self.drive_check = DriveForceCheck(driver, world.settings.timestep_s, world.settings.nut_force_filter_s)
 
     def read(self) -> DriverReading:
         """What the driver reports now."""
@@ -69,7 +158,9 @@ class GripperRig:
         # The screw–nut thread and the bearings are a spring in series with the rigid
         # solver's impulses; their ~3 ms time constant is what the rotor feels.
         tau = self.world.settings.nut_force_filter_s
-        self._nut_force_n += (self.robot.nut_force_n() - self._nut_force_n) * (1.0 - math.exp(-dt / tau))
+        nut_force = self.robot.nut_force_n()
+        self.drive_check.update(nut_force)
+        self._nut_force_n += (nut_force - self._nut_force_n) * (1.0 - math.exp(-dt / tau))
         self.driver.step(dt, self._nut_force_n)
         self.robot.command_nut(self.driver.nut_travel_m(), self.driver.nut_speed_m_s())
         self.robot.before_step()

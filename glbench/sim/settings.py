@@ -10,18 +10,23 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Literal
 
 from glbench.errors import ParameterError
 
-__all__ = ["FIDELITIES", "LINKAGE_SETTINGS", "TRANSMISSION_SETTINGS", "SimSettings", "settings_for"]
+__all__ = ["FIDELITIES", "LINKAGE_SETTINGS", "TRANSMISSION_SETTINGS", "Fidelity", "SimSettings", "settings_for"]
 
-FIDELITIES = ("linkage", "transmission")
+Fidelity = Literal["linkage", "transmission"]
+FIDELITIES: tuple[Fidelity, ...] = ("linkage", "transmission")
 
 
 @dataclass(frozen=True)
 class SimSettings:
     """PyBullet engine settings and the modelling choices that go with them."""
 
+    fidelity: Fidelity = "linkage"
+    """Which GL-Robot these settings are for: a robot of the other fidelity refuses a
+    world built with them (:class:`~glbench.sim.gl_robot.GLRobotBody`)."""
     timestep_s: float = 1.0e-3
     """1 ms: the control rate of the driver (1 kHz) and a step at which the loop
     constraints converge (at 1/240 s they drift by millimetres)."""
@@ -92,6 +97,8 @@ class SimSettings:
             raise ParameterError("timestep_s", f"must be <= 0.01 s, got {self.timestep_s!r}")
         if not 1 <= self.solver_iterations <= 10000:
             raise ParameterError("solver_iterations", f"must be in [1, 10000], got {self.solver_iterations!r}")
+        if self.fidelity not in FIDELITIES:
+            raise ParameterError("fidelity", f"must be one of {', '.join(FIDELITIES)}, got {self.fidelity!r}")
         if not 0.0 < self.erp <= 1.0:
             raise ParameterError("erp", f"must be in (0, 1], got {self.erp!r}")
 
@@ -104,6 +111,7 @@ LINKAGE_SETTINGS = SimSettings()
 """Fidelity ``linkage``: the closed chains, at the settings above."""
 
 TRANSMISSION_SETTINGS = SimSettings(
+    fidelity="transmission",
     timestep_s=5.0e-4,
     solver_iterations=50,
     inertia_inflation=100.0,

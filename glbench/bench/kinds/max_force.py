@@ -106,6 +106,8 @@ class MaxForce:
         except InvalidSimulation as exc:
             return TrialOutcome("invalid_simulation", {"detail": str(exc)})
         figures: dict[str, float | str | None] = {"normal_force_n": p.normal_force_n, "mode": p.mode}
+        if not p.touched:
+            return TrialOutcome("no_contact", figures)
         if p.payload_n <= 0.0:
             return TrialOutcome("not_held", figures)
         figures.update({"max_force_n": p.payload_n, "capped": "no" if p.slipped else "yes"})

@@ -40,7 +40,9 @@ def pull_trial(
     cap_n: float,
 ) -> tuple[str, dict[str, float | str | None]]:
     """Grasp and pull at ``set_force_n`` with the entry's estimator and controller: the
-    outcome (``success``, ``not_held``, ``invalid_simulation``) and the figures.
+    outcome (``success``, ``no_contact`` if the grasp never pressed on the object,
+    ``not_held`` if it let go once the fixture did, ``invalid_simulation``) and the
+    figures.
     """
     from glbench.bench.entries import make_controller, make_estimator
     from glbench.bench.pull import run_pull
@@ -69,6 +71,8 @@ def pull_trial(
         "estimated_force_n": r.estimated_force_n,
         "mode": r.mode,
     }
+    if not r.touched:
+        return "no_contact", figures
     if r.payload_n <= 0.0:
         return "not_held", figures
     figures.update(
