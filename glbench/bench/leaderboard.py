@@ -284,6 +284,7 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
         for m in HEADLINES.get(specs[name]["kind"], ())
     ]
     rows = []
+    applies: dict[tuple[str, str], bool] = {}  # whether a task gives an entry trials
     for entry in sorted(entries):
         values: dict[str, float | None] = {}
         status: dict[str, CellStatus] = {}
@@ -299,7 +300,9 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
             if values[key] is not None:
                 status[key] = "value"
             elif not ts:
-                status[key] = "not_run" if _applies(specs[col["task"]], entry) else "not_applicable"
+                if (col["task"], entry) not in applies:
+                    applies[col["task"], entry] = _applies(specs[col["task"]], entry)
+                status[key] = "not_run" if applies[col["task"], entry] else "not_applicable"
             else:
                 status[key] = "invalid" if bad == len(ts) else "undefined"
         n = sum(len(trials.get((name, entry), [])) for name in specs)

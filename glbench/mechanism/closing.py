@@ -29,7 +29,13 @@ from numpy.typing import NDArray
 from glbench.errors import KinematicsError, ParameterError
 from glbench.mechanism.kinematics import crank_angle, parallel_joints
 from glbench.mechanism.params import PHALANX_NAMES, GLRobotParams
-from glbench.mechanism.statics import ConstrainedStatics, Stop, constrained_contact_forces, transmission_ic
+from glbench.mechanism.statics import (
+    STOP_GRADIENTS,
+    ConstrainedStatics,
+    Stop,
+    constrained_contact_forces,
+    transmission_ic,
+)
 from glbench.mechanism.validation import parallel_theta1_range
 from glbench.mechanism.workspace import PadFaces, finger_to_hand, hand_to_finger, pad_faces
 
@@ -500,11 +506,10 @@ def grasp_statics(params: GLRobotParams, result: ClosingResult, tau_a_nm: float)
     for phalanx, upper in ((2, Stop.THETA2_MAX), (3, Stop.THETA3_MAX)):
         if mask[phalanx - 1] and upper in stops:
             stops.remove(upper)
-    on_stop = {2: any(s in stops for s in (Stop.PARALLELOGRAM, Stop.THETA2_MIN, Stop.THETA2_MAX)),
-               3: any(s in stops for s in (Stop.THETA3_MIN, Stop.THETA3_MAX))}  # fmt: skip
     free = 3 - len(stops)
     for joint, held in ((3, Stop.THETA3_HELD), (2, Stop.THETA2_HELD)):
-        if free > sum(mask) and not mask[joint - 1] and not on_stop[joint]:
+        on_stop = any(STOP_GRADIENTS[s][joint - 1] for s in stops)
+        if free > sum(mask) and not mask[joint - 1] and not on_stop:
             stops.append(held)
             free -= 1
     return constrained_contact_forces(params, tau_a_nm, *result.theta_rad, k, mask, tuple(stops))

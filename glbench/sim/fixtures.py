@@ -35,8 +35,9 @@ POST_RADIUS_M = 0.004
 paper's force sensor presses (k3 = L3/2, Fig. 10-A), small enough for a point, large
 enough not to tunnel. Ball tips rather than rods across the pad: a rod lying on a pad is
 a line contact whose manifold points Bullet drops and adds back as the pad slides along
-it, and each exchange jolted the grip (±15 N at a 120 N squeeze at ``transmission``,
-±5 N with balls; measured)."""
+it; each exchange jolted the grip, and under the drive's full current the self-locking
+screw ratcheted on the jolts (at ``linkage``, 10 A, θ1 = 60°: 810 N with rods, 472.5 N
+with balls, against the model's 479 N; measured)."""
 
 
 def pad_point_hand(
