@@ -410,19 +410,31 @@ def _cmd_list(args: argparse.Namespace) -> int:
         for name in suite_names():
             print(name)
     elif args.what == "kinds":
-        for name, kind in sorted(KINDS.items()):
+        for name in sorted(KINDS):
+            kind = KINDS[name]
             print(f"{name:12s} {(kind.__doc__ or '').strip().splitlines()[0]}")
     elif args.what == "grippers":
-        from glbench.bench.entries import GRIPPERS
+        from glbench.grippers import gripper_names, gripper_spec
 
-        for g in GRIPPERS.values():
+        for g in map(gripper_spec, gripper_names()):
             lo, hi = g.grip_force_range_n
             print(f"{g.name:20s} stroke {g.stroke_m * 1e3:5.1f} mm, {lo:g}-{hi:g} N  {g.description}")
     elif args.what == "estimators":
         from glbench.bench.entries import ESTIMATORS
 
-        for name, about in ESTIMATORS.items():
-            print(f"{name:16s} {about}")
+        for name in ESTIMATORS.names():
+            print(f"{name:16s} {ESTIMATORS.get(name).description}")
+    elif args.what == "controllers":
+        from glbench.bench.entries import CONTROLLERS
+
+        for name in CONTROLLERS.names():
+            print(f"{name:16s} {CONTROLLERS.get(name).description}")
+    elif args.what == "arms":
+        from glbench.robots.arms import ARMS
+
+        for name in ARMS:
+            arm = ARMS[name]
+            print(f"{name:16s} {len(arm.joints)} joints, flange {arm.flange_link}, {arm.urdf}")
     elif args.what == "entries":
         from glbench.bench.entries import DEFAULT_ENTRIES
 
@@ -448,8 +460,20 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _add_plugin_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--plugin",
+        action="append",
+        default=[],
+        metavar="MODULE",
+        help="import MODULE first: a plugin that registers grippers, estimators, controllers, kinds or arms "
+        "(repeatable; packaged plugins are found through their entry points without it)",
+    )
+
+
 def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
     """The options of a suite run (``run`` and ``bench``)."""
+    _add_plugin_option(parser)
     parser.add_argument("--out", default=default_out, help="output folder (resumed if it holds this run)")
     parser.add_argument("--workers", type=_positive_int, default=None, help="worker processes (default: all cores)")
     parser.add_argument("--seed", type=int, default=0, help="the suite seed; each trial's seed derives from it")
@@ -479,7 +503,7 @@ def _build_parser() -> argparse.ArgumentParser:
     objs.add_argument("--list", action="store_true", help="list the object set")
     objs.set_defaults(func=_cmd_objects)
     demo = sub.add_parser("demo", help="pick a cylinder from the table with the arm and GL-Robot, lift it, report")
-    demo.add_argument("--arm", default="ur5", help="arm from the registry (ur5, panda); default ur5")
+    demo.add_argument("--arm", default="ur5", help="arm from the registry (`glbench list arms`); default ur5")
     demo.add_argument("--speed-rpm", type=float, default=1500.0, help="motor speed while closing [rpm]")
     demo.add_argument("--current-limit-a", type=float, default=4.0, help="driver current limit [A]")
     demo.add_argument("--hold-s", type=float, default=2.0, help="how long to hold the lifted object [s]")
@@ -490,6 +514,7 @@ def _build_parser() -> argparse.ArgumentParser:
         default="linkage",
         help="GL-Robot's physics (default linkage)",
     )
+    _add_plugin_option(demo)
     demo.set_defaults(func=_cmd_demo)
     val = sub.add_parser("validate", help="the mechanism model against the physics (minutes)")
     val.add_argument("--json", metavar="PATH", help="also write the figures as JSON to PATH")
@@ -507,6 +532,7 @@ def _build_parser() -> argparse.ArgumentParser:
     board = sub.add_parser("leaderboard", help="merge run reports into leaderboard.json and a Markdown table")
     board.add_argument("reports", nargs="+", metavar="REPORT", help="report.json files")
     board.add_argument("--out", default=None, help="output folder (default: the first report's)")
+    _add_plugin_option(board)
     board.set_defaults(func=_cmd_leaderboard)
     cal = sub.add_parser("calibrate", help="recalibrate the current-linear estimator of every gripper (a minute)")
     cal.add_argument("--check", action="store_true", help="only compare with the shipped file; exit 1 if stale")
@@ -548,8 +574,14 @@ def _build_parser() -> argparse.ArgumentParser:
     ev.add_argument("dataset", help="a dataset (.npz from `glbench sensing dataset`)")
     ev.add_argument("--model", default=None, help="the model file (default: the shipped one)")
     ev.set_defaults(func=_cmd_sensing_evaluate)
-    lst = sub.add_parser("list", help="list tasks, suites, task kinds, objects, grippers, estimators or entries")
-    lst.add_argument("what", choices=("tasks", "suites", "kinds", "objects", "grippers", "estimators", "entries"))
+    lst = sub.add_parser(
+        "list", help="list tasks, suites, task kinds, objects, grippers, estimators, controllers, arms or entries"
+    )
+    lst.add_argument(
+        "what",
+        choices=("tasks", "suites", "kinds", "objects", "grippers", "estimators", "controllers", "arms", "entries"),
+    )
+    _add_plugin_option(lst)
     lst.set_defaults(func=_cmd_list)
     return parser
 
@@ -559,6 +591,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _build_parser()
     args = parser.parse_args(argv)
     try:
+        if getattr(args, "plugin", None):
+            from glbench.plugins import load_plugins
+
+            load_plugins(args.plugin)
         return int(args.func(args))
     except GLBenchError as exc:
         print(f"glbench: error: {exc}", file=sys.stderr)

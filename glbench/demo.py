@@ -20,6 +20,7 @@ from glbench.sim.arm import ArmSim
 from glbench.sim.rig import GripperRig
 from glbench.sim.settings import settings_for
 from glbench.sim.world import World
+from glbench.trials.loop import ControlLoop
 
 __all__ = ["DemoResult", "run_demo"]
 
@@ -62,23 +63,25 @@ def run_demo(
         sim = ArmSim(world, kin, above)
         obj = world.add_cylinder(radius_m, height_m, (0.0, 0.0, 0.5 * height_m), mass_kg=mass_kg, friction=0.8)
         rig = GripperRig(world, sim.gripper, MotorDriver(DEFAULT_PARAMS, seed=seed), obj=obj, actors=[sim])
-        hold = DriverCommand(speed_rpm=0.0, current_limit_a=current_limit_a)
-        rig.run(hold, 0.3)  # settle
+        loop = ControlLoop(rig, command=DriverCommand(speed_rpm=0.0, current_limit_a=current_limit_a))
+        loop.run(0.3)  # settle
         for q in kin.straight_line(above, np.array([0.0, 0.0, grasp_z])):
             sim.command(q)
-            rig.run(hold, 0.01)
-        rig.run(hold, 0.3)
-        close = DriverCommand(speed_rpm=speed_rpm, current_limit_a=current_limit_a)
+            loop.run(0.01)
+        loop.run(0.3)
+        loop.hold(DriverCommand(speed_rpm=speed_rpm, current_limit_a=current_limit_a))
         free: list[float] = []
         held: list[float] = []
-        for _ in range(round(3.0 / world.settings.timestep_s)):
-            reading = rig.tick(close)
-            (held if rig.truth().total_normal_n() > 0.0 else free).append(reading.current_a)
+        loop.observers.append(
+            lambda reading: (held if rig.truth().total_normal_n() > 0.0 else free).append(reading.current_a)
+        )
+        loop.run(3.0)
+        loop.observers.clear()
         start_z = rig.truth().object_pose[0][2]  # type: ignore[index]
         for q in kin.straight_line(sim.joint_positions(), np.array([0.0, 0.0, grasp_z + lift_m])):
             sim.command(q)
-            rig.run(close, 0.01)
-        rig.run(close, hold_s)
+            loop.run(0.01)
+        loop.run(hold_s)
         truth = rig.truth()
         lifted = truth.object_pose[0][2] - start_z  # type: ignore[index]
         forces = {f: {p: c.normal_n for p, c in truth.contacts[f].items()} for f in truth.contacts}

@@ -10,6 +10,7 @@ __all__ = [
     "KinematicsError",
     "ParameterError",
     "SingularConfigurationError",
+    "TaskSpecError",
 ]
 
 
@@ -29,6 +30,20 @@ class ParameterError(GLBenchError, ValueError):
         self.field = field
         self.reason = reason
         super().__init__(f"{field}: {reason}")
+
+
+class TaskSpecError(ParameterError):
+    """A task or suite spec is malformed: names the spec and the field.
+
+    Args:
+        spec: the task's (or suite's) name, or its file.
+        field: the offending key, dotted (``params.set_force_n``).
+        reason: what is wrong, with the allowed range.
+    """
+
+    def __init__(self, spec: str, field: str, reason: str) -> None:
+        self.spec = spec
+        super().__init__(f"{spec}: {field}", reason)
 
 
 class KinematicsError(GLBenchError, ValueError):

@@ -220,7 +220,7 @@ def test_bad_task_specs_exit_2_naming_the_field(tmp_path, capsys, spec, message)
         ("gl-robot/model", "must be 'gripper/estimator/controller'"),
         ("gl-robot/psychic/current-limit", "unknown estimator 'psychic'"),
         ("barrett/model/current-limit", "unknown gripper 'barrett'"),
-        ("parallel-jaw/model/current-limit", "the 'model' estimator is GL-Robot's statics; gl-robot only"),
+        ("parallel-jaw/model/current-limit", "the 'model' estimator is built on gl-robot's model; gl-robot only"),
         ("gl-robot/oracle/current-limit", "the oracle only measures; pair it with force-feedback"),
         ("gl-robot/model/current-limit,gl-robot/model/current-limit", "an entry is listed twice"),
     ],

@@ -20,9 +20,9 @@ from glbench.sim.world import World
 
 def _benches(fidelity: str):
     """Every bench that builds GL-Robot, each as (name, rig), at ``fidelity``."""
-    from glbench.bench.pull import gl_block_bench, gl_cylinder_bench
-    from glbench.bench.ring import ring_bench
-    from glbench.bench.squeeze import enveloping_bench, squeeze_bench
+    from glbench.trials.pull import enveloping_bench, gl_block_bench, gl_cylinder_bench
+    from glbench.trials.ring import ring_bench
+    from glbench.trials.squeeze import squeeze_bench
 
     yield "squeeze", squeeze_bench("gl-robot", theta1_deg=50.0, gap_m=None, speed=60.0, fidelity=fidelity, seed=0).rig
     yield "enveloping squeeze", enveloping_bench(40.0, 300.0, fidelity, 0).rig
@@ -52,8 +52,8 @@ def test_every_bench_builds_the_fidelity_it_names(fidelity):
 
 @pytest.mark.parametrize("fidelity", FIDELITIES)
 def test_calibration_squeezes_at_the_fidelity_it_names(fidelity, monkeypatch):
-    from glbench.bench import squeeze
     from glbench.bench.calibration import calibrate
+    from glbench.trials import squeeze
 
     seen = []
 

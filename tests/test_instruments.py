@@ -66,8 +66,8 @@ def test_cylinder_dynamometer_reads_a_known_load_within_its_resolution(mass_kg):
 def test_cylinder_dynamometer_reads_the_wrap_as_the_ground_truth():
     """GL-Robot wrapping the 40° graded cylinder: the dynamometer's reading is the
     ground truth's phalanx forces, a finger summed and the fingers averaged."""
-    from glbench.bench.squeeze import enveloping_bench
     from glbench.driver import DriverCommand
+    from glbench.trials.pull import enveloping_bench
 
     bench = enveloping_bench(40.0, 60.0, "transmission", 0)
     try:

@@ -9,11 +9,12 @@ import pytest
 
 from glbench.bench.calibration import load_calibration
 from glbench.bench.entries import make_controller, make_estimator, parse_entry
-from glbench.bench.squeeze import enveloping_bench, run_squeeze, squeeze_bench
 from glbench.control.close import ForceFeedbackClose
 from glbench.sensing import CurrentLinear
 from glbench.sensing.ms import MSEstimator
 from glbench.sensing.ms_lstm import DEFAULT_MODEL_PATH, MSLSTMEstimator, load_model
+from glbench.trials.pull import enveloping_bench
+from glbench.trials.squeeze import run_squeeze, squeeze_bench
 
 HELD_OUT = [("enveloping", 35, 65.0), ("enveloping", 47, 65.0), ("enveloping", 57, 65.0)]
 """Held-out cylinders (the odd switch angles) at a held-out speed (65 rpm)."""

@@ -12,7 +12,7 @@ from glbench.errors import ParameterError
 from glbench.objects import object_set
 from glbench.objects.registry import ObjectSet
 from glbench.robots.kinematics import ArmKinematics
-from glbench.sim.pick import grip_force_n, plan_grasp, run_pick
+from glbench.trials.pick import grip_force_n, plan_grasp, run_pick
 
 OBJECTS = object_set()
 

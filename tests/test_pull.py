@@ -7,8 +7,8 @@ import pytest
 
 from glbench.bench.entries import parse_entry, reference_entry
 from glbench.bench.kinds import KINDS
-from glbench.bench.pull import BLOCK_FRICTION
 from glbench.bench.spec import TaskSpecError
+from glbench.trials.pull import BLOCK_FRICTION
 
 GL = parse_entry("gl-robot/model/current-limit")
 

@@ -8,7 +8,6 @@ force gauge. The fitted lines ship in ``assets/calibration/current_linear.json``
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Any
 
@@ -28,10 +27,6 @@ AVERAGE_S = 0.3
 """…and the gauge and the current are averaged over its last 0.3 s."""
 SEED = 7
 """The calibration's noise seed (any fixed value: the fit must be reproducible)."""
-GL_ROBOT_SPEED_RPM = 60.0
-"""The paper's closing speed (section IV-A-1-a)."""
-BASELINE_SPEED_M_S = 0.020
-"""The baselines' slowest closing speed (the 2F-85's 20 mm/s)."""
 
 
 class _Hold:
@@ -55,29 +50,17 @@ class _NoEstimate:
 
 
 def calibrate(gripper: str, fidelity: str = "transmission") -> dict[str, Any]:
-    """Calibrate ``gripper``'s line; returns it with its points."""
-    from glbench.bench.entries import GRIPPERS
-    from glbench.bench.squeeze import run_squeeze, squeeze_bench
-    from glbench.mechanism import DEFAULT_PARAMS
-    from glbench.sensing.model import theta1_for_gap
+    """Calibrate ``gripper``'s line on its reference set-up
+    (:meth:`glbench.grippers.Gripper.reference_bench`); returns it with its points.
+    """
+    from glbench.grippers import gripper as find
+    from glbench.trials.squeeze import run_squeeze
 
-    info = GRIPPERS[gripper]
+    g = find(gripper)
+    info = g.spec
     points = []
     for current in info.calibration_currents_a:
-        if gripper == "gl-robot":
-            theta1 = math.degrees(theta1_for_gap(DEFAULT_PARAMS, info.reference_gap_m))
-            bench = squeeze_bench(
-                gripper, theta1_deg=theta1, gap_m=None, speed=GL_ROBOT_SPEED_RPM, fidelity=fidelity, seed=SEED
-            )
-        else:
-            bench = squeeze_bench(
-                gripper,
-                theta1_deg=None,
-                gap_m=info.reference_gap_m,
-                speed=BASELINE_SPEED_M_S,
-                fidelity=fidelity,
-                seed=SEED,
-            )
+        bench = g.reference_bench(fidelity, SEED)
         try:
             command = DriverCommand(speed_rpm=bench.speed_rpm, current_limit_a=current)
             r = run_squeeze(bench, _NoEstimate(), _Hold(command), SETTLE_S, AVERAGE_S)
@@ -100,11 +83,11 @@ def calibrate(gripper: str, fidelity: str = "transmission") -> dict[str, Any]:
 
 def calibrate_all(fidelity: str = "transmission") -> dict[str, Any]:
     """Every gripper's line, as the calibration file holds them."""
-    from glbench.bench.entries import GRIPPERS
+    from glbench.grippers import gripper_names
 
     return {
         "about": "current-linear calibration: force sensor at each gripper's reference gap (glbench calibrate)",
-        "grippers": {name: calibrate(name, fidelity) for name in GRIPPERS},
+        "grippers": {name: calibrate(name, fidelity) for name in gripper_names()},
     }
 
 

@@ -119,11 +119,13 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
     Raises:
         ParameterError: if the object is not a graded cylinder.
     """
-    from glbench.bench.pull import Holder, gl_block_bench, gl_cylinder_bench
     from glbench.control.close import ForceFeedbackClose
     from glbench.description.gl_robot import FINGERS
-    from glbench.driver.types import DriverCommand
+    from glbench.driver.types import DriverCommand, DriverReading
     from glbench.sensing.ms import MSEstimator
+    from glbench.sim.fixtures import Holder
+    from glbench.trials.loop import ControlLoop
+    from glbench.trials.pull import gl_block_bench, gl_cylinder_bench
 
     rng = np.random.default_rng(spec.seed)
     start_before = float(rng.uniform(*START_BEFORE_DEG))
@@ -146,20 +148,19 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
     rig = bench.squeeze.rig
     try:
         Holder(rig.world, bench.obj)
-        dt = rig.world.settings.timestep_s
-        command = DriverCommand(speed_rpm=spec.speed_rpm, current_limit_a=CEILING_A)
-        feedback = None  # the force-feedback closing: ms and its controller
-        if set_force is not None:
-            feedback = (MSEstimator(bench.squeeze.setup), ForceFeedbackClose(set_force, spec.speed_rpm, CEILING_A))
-        t, current, encoder = [], [], []
+        loop = ControlLoop(rig, command=DriverCommand(speed_rpm=spec.speed_rpm, current_limit_a=CEILING_A))
+        if set_force is not None:  # the force-feedback closing: ms and its controller
+            loop.drive(MSEstimator(bench.squeeze.setup), ForceFeedbackClose(set_force, spec.speed_rpm, CEILING_A))
+        t: list[float] = []
+        current: list[float] = []
+        encoder: list[float] = []
         contact_index: int | None = None  # the first proximal contact: the switch
         touch_index: int | None = None  # the first contact of any phalanx
         critical: float | None = None
-        reading = rig.read()
-        for i in range(round(MAX_S / dt)):
-            if feedback is not None:
-                command = feedback[1].step(reading, feedback[0].update(reading))
-            reading = rig.tick(command)
+
+        def record(reading: DriverReading) -> None:
+            nonlocal contact_index, touch_index, critical
+            i = len(t)
             t.append(reading.t)
             current.append(reading.current_a)
             encoder.append(reading.encoder_rad)
@@ -172,8 +173,9 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
                     touch_index = i
                 if max(truth.contacts[f]["proximal"].normal_n for f in FINGERS) > CONTACT_N:
                     contact_index, critical = i, float(truth.theta_rad["r"][0])
-            if touch_index is not None and (i - touch_index) * dt >= POST_S:
-                break
+
+        loop.observers.append(record)
+        loop.run(MAX_S, until=lambda i: touch_index is not None and (i - touch_index) * loop.dt_s >= POST_S)
     finally:
         rig.world.close()
     n = len(t)

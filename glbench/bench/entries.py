@@ -15,119 +15,178 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from glbench.control import CONTROLLER_NAMES, Controller, CurrentLimitClose, ForceFeedbackClose
+from glbench.control import Controller, CurrentLimitClose, ForceFeedbackClose
 from glbench.driver.types import DriverReading
 from glbench.errors import ParameterError
+from glbench.grippers import GRIPPERS, gripper_spec
+from glbench.plugins import Registry
 from glbench.sensing.base import Estimate, Estimator, GraspSetup, LowPass
 
 __all__ = [
+    "CONTROLLERS",
     "DEFAULT_ENTRIES",
     "ESTIMATORS",
     "GRIPPERS",
-    "MODE_ESTIMATORS",
     "ORACLE_RESPONSE_S",
+    "ControllerSpec",
     "Entry",
-    "GripperInfo",
+    "EstimatorContext",
+    "EstimatorSpec",
     "Oracle",
     "make_controller",
     "make_estimator",
     "parse_entry",
     "reference_entry",
+    "register_controller",
+    "register_estimator",
 ]
 
 
 @dataclass(frozen=True)
-class GripperInfo:
-    """A gripper of the registry.
+class EstimatorContext:
+    """What an estimator is built from for one grasp.
+
+    Attributes:
+        gripper: the entry's gripper (its name in :data:`glbench.grippers.GRIPPERS`).
+        setup: what the set-up tells the estimator (the gap, GL-Robot's start θ1).
+        truth_force_n: the set-up's instrument reading now — ground truth, for the
+            ``oracle`` only: an estimator of the driver's readings must not call it.
+    """
+
+    gripper: str
+    setup: GraspSetup
+    truth_force_n: Callable[[], float]
+
+
+@dataclass(frozen=True)
+class EstimatorSpec:
+    """An estimator of the registry.
 
     Attributes:
         name: registry name.
         description: one line.
-        source: where its figures come from.
-        stroke_m: the largest pad gap [m].
-        grip_force_range_n: the grip force range it is specified for [N].
-        reference_gap_m: the gap its ``current-linear`` line is calibrated at [m].
-        ceiling_a: the current limit a force-feedback close runs under [A].
-        calibration_currents_a: the currents of its calibration [A].
-        full_current_a: the drive's full (rated continuous) current, at which its largest
-            grasp force is measured [A].
-        reference_estimator: the estimator of the gripper's reference entry
-            (``<gripper>/<reference_estimator>/current-limit``), which runs the kinds that
-            measure the gripper rather than its sensing (``max-force``, ``mode-switch``).
+        build: makes the estimator for one grasp.
+        gripper: the gripper whose model it is built on (it runs with that gripper
+            only), or ``None`` for any gripper.
+        reports_mode: whether its estimates carry the grasp mode and θ1 at the switch
+            (it then runs the ``mode-switch`` kind).
+        gives_current: whether it can say what current limit gives a force (the
+            ``current-limit`` controller needs it; an estimator that only measures
+            pairs with ``force-feedback``).
     """
 
     name: str
     description: str
-    source: str
-    stroke_m: float
-    grip_force_range_n: tuple[float, float]
-    reference_gap_m: float
-    ceiling_a: float
-    calibration_currents_a: tuple[float, ...]
-    full_current_a: float
-    reference_estimator: str = "current-linear"
+    build: Callable[[EstimatorContext], Estimator]
+    gripper: str | None = None
+    reports_mode: bool = False
+    gives_current: bool = True
 
 
-def _grippers() -> dict[str, GripperInfo]:
-    from glbench.mechanism import DEFAULT_PARAMS
-    from glbench.mechanism.workspace import parallel_gap
-    from glbench.sim.franka_hand import FRANKA_HAND
-    from glbench.sim.robotiq_like import ROBOTIQ_2F85_LIKE
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A controller of the registry.
 
-    gl = GripperInfo(
-        name="gl-robot",
-        description="GL-Robot: two under-actuated three-phalanx fingers on one lead screw, parallel/enveloping",
-        source="the paper; design values in glbench.mechanism.params",
-        stroke_m=float(parallel_gap(DEFAULT_PARAMS, DEFAULT_PARAMS.theta1_min_rad)),
-        grip_force_range_n=(50.0, 200.0),  # the paper's set forces (Table III)
-        # θ1 = 50°, the middle of Table III's poses: 97.4 mm
-        reference_gap_m=float(parallel_gap(DEFAULT_PARAMS, 50.0 * 3.141592653589793 / 180.0)),
-        # 300 N at θ1 = 60° by the model takes 6.2 A
-        ceiling_a=6.5,
-        # 0–250 N at θ1 = 50° (the model: −0.27 A at 0 N, 3.3 A at 200 N)
-        calibration_currents_a=(0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5),
-        # the motor's nominal 1.2 N·m (the paper) at k_t = 0.12 N·m/A
-        full_current_a=10.0,
-        reference_estimator="model",
-    )
+    Attributes:
+        name: registry name.
+        description: one line.
+        build: ``(estimator, set_force_n, speed_rpm, ceiling_a)`` → the controller for
+            one grasp (``ceiling_a``: the gripper's current ceiling).
+        needs_current: whether it asks the estimator for a current limit.
+    """
 
-    def baseline(spec: object, ceiling: float, currents: tuple[float, ...]) -> GripperInfo:
-        from glbench.sim.baseline import BaselineSpec
-
-        assert isinstance(spec, BaselineSpec)
-        return GripperInfo(
-            spec.name,
-            spec.description,
-            spec.source,
-            spec.stroke_m,
-            spec.grip_force_range_n,
-            spec.reference_gap_m,
-            ceiling,
-            currents,
-            ceiling,
-        )
-
-    # ceilings: the drives' full settings (1.2 A → 235 N; 2 A → 140 N)
-    robotiq = baseline(ROBOTIQ_2F85_LIKE, 1.2, (0.2, 0.4, 0.6, 0.8, 1.0, 1.2))
-    franka = baseline(FRANKA_HAND, 2.0, (0.25, 0.5, 1.0, 1.5, 2.0))
-    return {g.name: g for g in sorted((gl, robotiq, franka), key=lambda g: g.name)}
+    name: str
+    description: str
+    build: Callable[[Estimator, float, float, float], Controller]
+    needs_current: bool = False
 
 
-GRIPPERS: dict[str, GripperInfo] = _grippers()
-"""The grippers, sorted by name."""
+def _model(ctx: EstimatorContext) -> Estimator:
+    from glbench.sensing import GLRobotModel
 
-ESTIMATORS: dict[str, str] = {
-    "current-linear": "grip force proportional to motor current, calibrated once per gripper at one gap",
-    "model": "GL-Robot's statics (Eq. 34, parallel mode) at the contact pose the set-up states; GL-Robot only",
-    "ms": "GL-Robot's statistical mode-switch detector: a surge of the filtered current, theta1 from the encoder",
-    "ms-lstm": "the paper's estimator: MS statistics, an LSTM's mode labels, compensated theta1, Eq. 34; GL-Robot only",
-    "oracle": "the force sensor's own reading (ground truth): the upper bound; force-feedback only",
-}
-"""The estimators, sorted by name."""
+    return GLRobotModel(ctx.setup)
 
-MODE_ESTIMATORS: frozenset[str] = frozenset({"ms", "ms-lstm"})
-"""Estimators that report the grasp mode and θ1 at its switch; they run the
-``mode-switch`` kind."""
+
+def _ms(ctx: EstimatorContext) -> Estimator:
+    from glbench.sensing.ms import MSEstimator
+
+    return MSEstimator(ctx.setup)
+
+
+def _ms_lstm(ctx: EstimatorContext) -> Estimator:
+    from glbench.sensing.ms_lstm import MSLSTMEstimator
+
+    return MSLSTMEstimator(ctx.setup)
+
+
+def _current_linear(ctx: EstimatorContext) -> Estimator:
+    from glbench.bench.calibration import load_calibration
+    from glbench.sensing import CurrentLinear
+
+    return CurrentLinear(load_calibration(ctx.gripper))
+
+
+def _oracle(ctx: EstimatorContext) -> Estimator:
+    return Oracle(ctx.truth_force_n)
+
+
+ESTIMATORS: Registry[EstimatorSpec] = Registry("estimators", "estimator")
+"""The estimators by name (built-ins, then plugins: the ``glbench.estimators`` group)."""
+for _spec in (
+    EstimatorSpec(
+        "current-linear", "grip force proportional to motor current, calibrated once per gripper at one gap",
+        _current_linear,
+    ),
+    EstimatorSpec(
+        "model", "GL-Robot's statics (Eq. 34, parallel mode) at the contact pose the set-up states; GL-Robot only",
+        _model, gripper="gl-robot",
+    ),
+    EstimatorSpec(
+        "ms", "GL-Robot's statistical mode-switch detector: a surge of the filtered current, theta1 from the encoder",
+        _ms, gripper="gl-robot", reports_mode=True,
+    ),
+    EstimatorSpec(
+        "ms-lstm",
+        "the paper's estimator: MS statistics, an LSTM's mode labels, compensated theta1, Eq. 34; GL-Robot only",
+        _ms_lstm, gripper="gl-robot", reports_mode=True,
+    ),
+    EstimatorSpec(
+        "oracle", "the force sensor's own reading (ground truth): the upper bound; force-feedback only",
+        _oracle, gives_current=False,
+    ),
+):  # fmt: skip
+    ESTIMATORS.register(_spec.name, _spec)
+
+CONTROLLERS: Registry[ControllerSpec] = Registry("controllers", "controller")
+"""The controllers by name (built-ins, then plugins: the ``glbench.controllers`` group)."""
+CONTROLLERS.register(
+    "current-limit",
+    ControllerSpec(
+        "current-limit",
+        "close at a speed under the current limit the estimator gives for the set force; the stall sets the force",
+        CurrentLimitClose,
+        needs_current=True,
+    ),
+)
+CONTROLLERS.register(
+    "force-feedback",
+    ControllerSpec(
+        "force-feedback",
+        "close at a speed, slowing as the estimate nears the set force; hold when it reaches it",
+        lambda estimator, force, speed, ceiling: ForceFeedbackClose(force, speed, ceiling),
+    ),
+)
+
+
+def register_estimator(spec: EstimatorSpec, *, replace: bool = False) -> None:
+    """Register estimator ``spec`` under its name (a plugin's estimator)."""
+    ESTIMATORS.register(spec.name, spec, replace=replace)
+
+
+def register_controller(spec: ControllerSpec, *, replace: bool = False) -> None:
+    """Register controller ``spec`` under its name (a plugin's controller)."""
+    CONTROLLERS.register(spec.name, spec, replace=replace)
+
 
 DEFAULT_ENTRIES = (
     "gl-robot/ms-lstm/force-feedback",
@@ -159,7 +218,7 @@ def reference_entry(gripper: str) -> str:
     """The reference entry of ``gripper``: how it is run when its sensing is not the
     question (its own estimator, closed to a current limit).
     """
-    return f"{gripper}/{GRIPPERS[gripper].reference_estimator}/current-limit"
+    return f"{gripper}/{gripper_spec(gripper).reference_estimator}/current-limit"
 
 
 def parse_entry(name: str, field: str = "entry") -> Entry:
@@ -173,17 +232,18 @@ def parse_entry(name: str, field: str = "entry") -> Entry:
     if len(parts) != 3:
         raise ParameterError(field, f"must be 'gripper/estimator/controller', got {name!r}")
     gripper, estimator, controller = parts
-    for part, known, what in (
-        (gripper, GRIPPERS, "gripper"),
-        (estimator, ESTIMATORS, "estimator"),
-        (controller, CONTROLLER_NAMES, "controller"),
-    ):
-        if part not in known:
-            raise ParameterError(field, f"unknown {what} {part!r} in {name!r} (known: {', '.join(known)})")
-    if estimator in ("model", "ms", "ms-lstm") and gripper != "gl-robot":
-        raise ParameterError(field, f"{name!r}: the {estimator!r} estimator is GL-Robot's statics; gl-robot only")
-    if estimator == "oracle" and controller != "force-feedback":
-        raise ParameterError(field, f"{name!r}: the oracle only measures; pair it with force-feedback")
+    for part, registry in ((gripper, GRIPPERS), (estimator, ESTIMATORS), (controller, CONTROLLERS)):
+        if part not in registry:
+            known = ", ".join(registry.names())
+            raise ParameterError(field, f"unknown {registry.what} {part!r} in {name!r} (known: {known})")
+    e, c = ESTIMATORS.get(estimator), CONTROLLERS.get(controller)
+    if e.gripper is not None and e.gripper != gripper:
+        raise ParameterError(
+            field, f"{name!r}: the {estimator!r} estimator is built on {e.gripper}'s model; {e.gripper} only"
+        )
+    if c.needs_current and not e.gives_current:
+        others = ", ".join(n for n in CONTROLLERS.names() if not CONTROLLERS.get(n).needs_current)
+        raise ParameterError(field, f"{name!r}: the {estimator} only measures; pair it with {others}")
     return Entry(gripper, estimator, controller)
 
 
@@ -219,25 +279,10 @@ class Oracle:
 
 def make_estimator(entry: Entry, setup: GraspSetup, truth_force_n: Callable[[], float]) -> Estimator:
     """The entry's estimator for one grasp."""
-    from glbench.bench.calibration import load_calibration
-    from glbench.sensing import CurrentLinear, GLRobotModel
-    from glbench.sensing.ms import MSEstimator
-    from glbench.sensing.ms_lstm import MSLSTMEstimator
-
-    if entry.estimator == "model":
-        return GLRobotModel(setup)
-    if entry.estimator == "ms":
-        return MSEstimator(setup)
-    if entry.estimator == "ms-lstm":
-        return MSLSTMEstimator(setup)
-    if entry.estimator == "current-linear":
-        return CurrentLinear(load_calibration(entry.gripper))
-    return Oracle(truth_force_n)
+    return ESTIMATORS.get(entry.estimator).build(EstimatorContext(entry.gripper, setup, truth_force_n))
 
 
 def make_controller(entry: Entry, estimator: Estimator, set_force_n: float, speed_rpm: float) -> Controller:
-    """The entry's controller for one grasp."""
-    ceiling = GRIPPERS[entry.gripper].ceiling_a
-    if entry.controller == "current-limit":
-        return CurrentLimitClose(estimator, set_force_n, speed_rpm, ceiling)
-    return ForceFeedbackClose(set_force_n, speed_rpm, ceiling)
+    """The entry's controller for one grasp, under its gripper's current ceiling."""
+    ceiling = gripper_spec(entry.gripper).ceiling_a
+    return CONTROLLERS.get(entry.controller).build(estimator, set_force_n, speed_rpm, ceiling)

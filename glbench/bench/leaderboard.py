@@ -27,6 +27,7 @@ __all__ = [
     "CellStatus",
     "LeaderboardError",
     "build_leaderboard",
+    "headlines",
     "render_markdown",
     "write_leaderboard",
 ]
@@ -247,6 +248,18 @@ HEADLINES: dict[str, tuple[Metric, ...]] = {
 """The headline metrics of each task kind."""
 
 
+def headlines(kind: str) -> tuple[Metric, ...]:
+    """The leaderboard columns of task kind ``kind``: a built-in's from :data:`HEADLINES`,
+    a plugin kind's from its ``headlines`` attribute (none if it has none, or the kind is
+    unknown here).
+    """
+    if kind in HEADLINES:
+        return HEADLINES[kind]
+    from glbench.bench.kinds import KINDS
+
+    return tuple(getattr(KINDS[kind], "headlines", ())) if kind in KINDS else ()
+
+
 def _pct(v: float | None) -> float | None:
     return None if v is None else 100.0 * v
 
@@ -281,7 +294,7 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
     columns = [
         {"task": name, "metric": m.key, "label": f"{name}: {m.label}"}
         for name in sorted(specs)
-        for m in HEADLINES.get(specs[name]["kind"], ())
+        for m in headlines(specs[name]["kind"])
     ]
     rows = []
     applies: dict[tuple[str, str], bool] = {}  # whether a task gives an entry trials
@@ -292,7 +305,7 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
         for col in columns:
             key = f"{col['task']}.{col['metric']}"
             ts = trials.get((col["task"], entry), [])
-            metric = next(m for m in HEADLINES[specs[col["task"]]["kind"]] if m.key == col["metric"])
+            metric = next(m for m in headlines(specs[col["task"]]["kind"]) if m.key == col["metric"])
             value = metric.compute(ts) if ts else None
             values[key] = None if value is None or not math.isfinite(value) else value
             bad = sum(t["outcome"] == "invalid_simulation" for t in ts)
@@ -335,7 +348,7 @@ def _applies(task: dict[str, Any], entry: str) -> bool:
     from glbench.bench.entries import parse_entry
     from glbench.bench.kinds import KINDS
 
-    kind = KINDS.get(task["kind"])
+    kind = KINDS.get(task["kind"]) if task["kind"] in KINDS else None
     try:
         parsed = parse_entry(entry)
     except GLBenchError:
@@ -366,7 +379,7 @@ def render_markdown(board: dict[str, Any]) -> str:
     kinds = board.get("kinds", {})
     defined: dict[str, str] = {}
     for c in cols:
-        metric = next((m for m in HEADLINES.get(kinds.get(c["task"], ""), ()) if m.key == c["metric"]), None)
+        metric = next((m for m in headlines(kinds.get(c["task"], "")) if m.key == c["metric"]), None)
         if metric is not None:
             defined.setdefault(metric.label, metric.definition)
     legend = [f"- `{mark}`: {meaning}" for mark, meaning in (v for k, v in CELL_STATES.items() if k != "value")]

@@ -233,12 +233,17 @@ COST = {
     "squeeze": 2.0,
     "mode-switch": 1.5,
 }
-"""Rough wall time of a GL-Robot trial of each kind [s] (a baseline's is about half):
-the pool takes the longest first, so that no worker idles on the last long trial."""
+"""Rough wall time of a GL-Robot trial of each kind [s] (a gripper's spec scales it:
+:attr:`glbench.grippers.GripperSpec.cost_factor`): the pool takes the longest first, so
+that no worker idles on the last long trial."""
 
 
 def _cost(trial: Trial) -> float:
-    return COST.get(trial.task.kind, 1.0) * (1.0 if trial.entry.startswith("gl-robot/") else 0.5)
+    from glbench.grippers import gripper_spec
+
+    kind = trial.task.kind
+    base = COST[kind] if kind in COST else float(getattr(KINDS[kind], "cost_s", 1.0))
+    return base * gripper_spec(trial.entry.split("/", 1)[0]).cost_factor
 
 
 def _map(todo: list[Trial], fidelity: str, workers: int) -> Iterable[dict[str, Any]]:
@@ -247,6 +252,9 @@ def _map(todo: list[Trial], fidelity: str, workers: int) -> Iterable[dict[str, A
     if workers == 1 or len(jobs) <= 1:
         yield from map(_run_one, jobs)
         return
+    from glbench.plugins import load_plugins, loaded_plugins
+
     ctx = mp.get_context("spawn")  # fresh interpreters: no simulator state crosses a fork
-    with ctx.Pool(min(workers, len(jobs))) as pool:
+    # each worker imports the plugin modules this process did: their entries run there too
+    with ctx.Pool(min(workers, len(jobs)), initializer=load_plugins, initargs=(loaded_plugins(),)) as pool:
         yield from pool.imap_unordered(_run_one, jobs, chunksize=1)

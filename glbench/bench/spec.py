@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from glbench.errors import ParameterError
+from glbench.errors import ParameterError, TaskSpecError
 
 __all__ = [
     "TASKS_DIR",
@@ -49,20 +49,6 @@ TASKS_DIR = Path(__file__).resolve().parents[2] / "tasks"
 """The repository's task specs; suites live in its ``suites/`` folder."""
 
 MAX_REPEATS = 1000
-
-
-class TaskSpecError(ParameterError):
-    """A task or suite spec is malformed: names the spec and the field.
-
-    Args:
-        spec: the task's (or suite's) name, or its file.
-        field: the offending key, dotted (``params.set_force_n``).
-        reason: what is wrong, with the allowed range.
-    """
-
-    def __init__(self, spec: str, field: str, reason: str) -> None:
-        self.spec = spec
-        super().__init__(f"{spec}: {field}", reason)
 
 
 @dataclass(frozen=True)
@@ -121,7 +107,6 @@ class SuiteSpec:
 def parse_entries(label: str, value: Any, field_name: str = "entries") -> tuple[str, ...]:
     """A list of entry names, each checked."""
     from glbench.bench.entries import parse_entry
-    from glbench.errors import ParameterError
 
     if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
         raise TaskSpecError(

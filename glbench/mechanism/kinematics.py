@@ -15,13 +15,16 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from glbench.errors import KinematicsError
 from glbench.mechanism.geometry import circle_intersection, cross2, unit
-from glbench.mechanism.params import GLRobotParams
+
+if TYPE_CHECKING:
+    from glbench.mechanism.params import GLRobotParams
 
 __all__ = [
     "FingerPose",

@@ -2,6 +2,6 @@
 composed arm + gripper URDF, and the arm's kinematics through Pinocchio.
 """
 
-from glbench.robots.arms import ARMS, ArmSpec, arm_spec, compose_urdf
+from glbench.robots.arms import ARMS, ArmSpec, arm_spec, compose_urdf, register_arm
 
-__all__ = ["ARMS", "ArmSpec", "arm_spec", "compose_urdf"]
+__all__ = ["ARMS", "ArmSpec", "arm_spec", "compose_urdf", "register_arm"]

@@ -21,8 +21,9 @@ from pathlib import Path
 from glbench.description.gl_robot import ASSET_DIR, SERIAL_URDF_NAME, URDF_NAME
 from glbench.errors import AssetError, ParameterError
 from glbench.io import write_atomic
+from glbench.plugins import Registry
 
-__all__ = ["ARMS", "ArmSpec", "arm_spec", "compose_urdf", "resolve_meshes", "robot_data_dir"]
+__all__ = ["ARMS", "ArmSpec", "arm_spec", "compose_urdf", "register_arm", "resolve_meshes", "robot_data_dir"]
 
 
 @dataclass(frozen=True)
@@ -49,8 +50,11 @@ class ArmSpec:
 
 
 _H = math.pi / 2
-ARMS: dict[str, ArmSpec] = {
-    "panda": ArmSpec(
+ARMS: Registry[ArmSpec] = Registry("arms", "arm")
+"""The arms, sorted by name (built-ins, then plugins: :func:`register_arm` or the
+``glbench.arms`` entry-point group). UR5 is the default."""
+for _arm in (
+    ArmSpec(
         name="panda",
         urdf="panda_description/urdf/panda.urdf",
         flange_link="panda_link8",
@@ -59,7 +63,7 @@ ARMS: dict[str, ArmSpec] = {
         home_rad=(0.0, -0.3, 0.0, -2.2, 0.0, 1.9, math.pi / 4),
         base_position_m=(-0.45, 0.0, 0.0),
     ),
-    "ur5": ArmSpec(
+    ArmSpec(
         name="ur5",
         urdf="ur_description/urdf/ur5_robot.urdf",
         flange_link="tool0",
@@ -75,8 +79,8 @@ ARMS: dict[str, ArmSpec] = {
         home_rad=(0.0, -1.9, 1.9, -1.57, -_H, 0.0),
         base_position_m=(-0.45, 0.0, 0.0),
     ),
-}
-"""The arms, sorted by name. UR5 is the default."""
+):
+    ARMS.register(_arm.name, _arm)
 
 DEFAULT_ARM = "ur5"
 
@@ -87,10 +91,14 @@ def arm_spec(name: str) -> ArmSpec:
     Raises:
         ParameterError: for an unknown arm.
     """
-    try:
-        return ARMS[name]
-    except KeyError:
-        raise ParameterError("arm", f"unknown arm {name!r}; known: {', '.join(sorted(ARMS))}") from None
+    return ARMS.get(name, "arm")
+
+
+def register_arm(spec: ArmSpec, *, replace: bool = False) -> None:
+    """Register arm ``spec`` under its name (a plugin's arm; its ``urdf`` may be an
+    absolute path instead of one inside ``example-robot-data``).
+    """
+    ARMS.register(spec.name, spec, replace=replace)
 
 
 def robot_data_dir() -> Path:

@@ -9,30 +9,15 @@ from __future__ import annotations
 import math
 
 from glbench.driver.motor import DEFAULT_MOTOR, MotorParams
+from glbench.driver.stall import model_current_for_force
 from glbench.driver.types import DriverReading
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
-from glbench.mechanism.drive import motor_torque_for
-from glbench.mechanism.envelope import parallel_force
-from glbench.mechanism.kinematics import crank_angle
 from glbench.mechanism.validation import parallel_theta1_range
 from glbench.mechanism.workspace import parallel_gap
 from glbench.sensing.base import Estimate, GraspSetup, LowPass
 from glbench.sensing.linear import CURRENT_FILTER_S
 
 __all__ = ["LINE_STEP_RAD", "ForceLine", "GLRobotModel", "force_line_near", "model_current_for_force", "theta1_for_gap"]
-
-
-def model_current_for_force(
-    theta1_rad: float, force_n: float, params: GLRobotParams = DEFAULT_PARAMS, motor: MotorParams = DEFAULT_MOTOR
-) -> float:
-    """The current [A] whose stall torque makes ``force_n`` at the distal midpoint in
-    parallel mode at θ1 (the screw's driving efficiency and the motor's dry friction in).
-    """
-    f0 = parallel_force(params, theta1_rad, 0.0)
-    tau_a = (force_n - f0) / (parallel_force(params, theta1_rad, 1.0) - f0)
-    ta = float(crank_angle(params, theta1_rad, params.alpha_parallel_rad - theta1_rad, 0.0))
-    torque = float(motor_torque_for(params, tau_a, ta)) + motor.coulomb_friction_nm
-    return torque / motor.torque_constant_nm_per_a
 
 
 class ForceLine:

@@ -11,20 +11,20 @@ controller's accuracy in setting a force.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
 import pybullet as pb
 
 from glbench.driver import DriverCommand, MotorDriver
+from glbench.driver.stall import model_current_for_force
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.drive import crank_torque
 from glbench.mechanism.envelope import parallel_force
 from glbench.mechanism.kinematics import crank_angle
-from glbench.sensing.model import model_current_for_force
+from glbench.sim.fidelity import robot_class
 from glbench.sim.fixtures import SlidingPosts, post_points
-from glbench.sim.gl_robot import GLRobotBody, GLRobotLinkage, Pose
+from glbench.sim.gl_robot import Pose
 from glbench.sim.rig import GripperRig
 from glbench.sim.settings import LINKAGE_SETTINGS, SimSettings, settings_for
 from glbench.sim.world import World
@@ -38,6 +38,7 @@ __all__ = [
     "measure_grasp",
     "measure_pinch",
     "pinch_rig",
+    "robot_class",
     "validation_report",
 ]
 
@@ -77,17 +78,9 @@ def pinch_rig(
     return GripperRig(world, robot, MotorDriver(params, seed=seed, noise=noise), obj=fixture.body, actors=[fixture])
 
 
-def robot_class(fidelity: str) -> Callable[..., GLRobotBody]:
-    """The GL-Robot class of a fidelity."""
-    from glbench.sim.transmission import GLRobotTransmission
-
-    settings_for(fidelity)  # validates the name
-    return GLRobotLinkage if fidelity == "linkage" else GLRobotTransmission
-
-
 def current_for_force(theta1_deg: float, force_n: float, params: GLRobotParams = DEFAULT_PARAMS) -> float:
     """The current limit [A] whose stall torque makes ``force_n`` at the distal midpoint
-    in parallel mode, by the model (:func:`glbench.sensing.model.model_current_for_force`).
+    in parallel mode, by the model (:func:`glbench.driver.stall.model_current_for_force`).
     """
     return model_current_for_force(theta1_deg * _DEG, force_n, params)
 

@@ -74,7 +74,7 @@ class ArmSim:
             pb.resetJointState(self.body, j, float(value), physicsClientId=c)
             # the arm's joints do not yield: set velocities past PyBullet's 100 rad/s clamp
             pb.changeDynamics(self.body, j, maxJointVelocity=1e5, physicsClientId=c)
-        from glbench.sim.agreement import robot_class
+        from glbench.sim.fidelity import robot_class
 
         self.gripper = robot_class(kinematics.fidelity)(world, params, theta=hand_theta, body=self.body)
 

@@ -23,10 +23,12 @@ from glbench.sim.world import World
 __all__ = [
     "POST_RADIUS_M",
     "CentredSlide",
+    "Holder",
     "SensorBlock",
     "SlidingPosts",
     "pad_point_hand",
     "post_points",
+    "slide_along",
     "slide_body",
 ]
 
@@ -195,3 +197,39 @@ class SensorBlock(CentredSlide):
         )
         self.body = slide_body(world, shape, np.array(pos) + rot @ centre_hand_m, rot @ axis, mass_kg)
         self._frictionless()
+
+
+class Holder:
+    """The fixture holding an object where it was put while the fingers close (the
+    paper's objects sit on the dynamometer's rod or a fixture): a fixed constraint to the
+    world, released when the pull starts. An under-actuated finger's proximal contact
+    pushes a free object out of the hand before the finger can wrap it; held, the
+    proximal phalanx stops and the grasp switches to enveloping, as on the bench.
+    """
+
+    def __init__(self, world: World, body: int) -> None:
+        self.world, self.body = world, body
+        c = world.client
+        pos, orn = pb.getBasePositionAndOrientation(body, physicsClientId=c)
+        self.constraint = pb.createConstraint(
+            body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], list(pos),
+            childFrameOrientation=list(orn), physicsClientId=c,
+        )  # fmt: skip
+
+    def release(self) -> None:
+        """Let the object go."""
+        pb.removeConstraint(self.constraint, physicsClientId=self.world.client)
+
+
+def slide_along(world: World, body: int, axis_world: np.ndarray) -> None:
+    """Keep ``body``'s base on a line along ``axis_world`` through where it is, unturned
+    (the constraint's axis is stated in the base's frame, its world frame in the base's
+    present orientation).
+    """
+    c = world.client
+    pos, orn = pb.getBasePositionAndOrientation(body, physicsClientId=c)
+    rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
+    pb.createConstraint(
+        body, -1, -1, -1, pb.JOINT_PRISMATIC, list(rot.T @ axis_world), [0, 0, 0], list(pos),
+        childFrameOrientation=list(orn), physicsClientId=c,
+    )  # fmt: skip

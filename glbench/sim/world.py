@@ -16,7 +16,15 @@ import pybullet as pb
 from glbench.errors import InvalidSimulation, ParameterError
 from glbench.sim.settings import SimSettings
 
-__all__ = ["TABLE_FRICTION", "TABLE_SIZE_M", "World", "name_maps"]
+__all__ = [
+    "TABLE_FRICTION",
+    "TABLE_SIZE_M",
+    "World",
+    "euler_quaternion",
+    "name_maps",
+    "quaternion_product",
+    "rotation_matrix",
+]
 
 TABLE_SIZE_M = (1.2, 0.8, 0.05)
 """A lab table top (designed)."""
@@ -35,6 +43,23 @@ def name_maps(body: int, client: int) -> tuple[dict[str, int], dict[str, int]]:
         joints[info[1].decode()] = j
         links[info[12].decode()] = j
     return joints, links
+
+
+def rotation_matrix(orientation_xyzw: tuple[float, ...]) -> np.ndarray:
+    """The 3×3 rotation matrix of a quaternion (PyBullet's xyzw order)."""
+    return np.array(pb.getMatrixFromQuaternion(list(orientation_xyzw))).reshape(3, 3)
+
+
+def euler_quaternion(roll_pitch_yaw_rad: tuple[float, float, float]) -> tuple[float, float, float, float]:
+    """The xyzw quaternion of fixed-axis x, y, z rotations (PyBullet's convention)."""
+    q = pb.getQuaternionFromEuler(list(roll_pitch_yaw_rad))
+    return (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
+
+
+def quaternion_product(a_xyzw: tuple[float, ...], b_xyzw: tuple[float, ...]) -> tuple[float, float, float, float]:
+    """The rotation ``a`` then, in its frame, ``b`` (a·b; xyzw quaternions)."""
+    q = pb.multiplyTransforms((0.0, 0.0, 0.0), list(a_xyzw), (0.0, 0.0, 0.0), list(b_xyzw))[1]
+    return (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
 
 
 class World:
@@ -137,6 +162,17 @@ class World:
         if mass_kg > 0.0:
             self._watched.append(int(body))
         return int(body)
+
+    def base_pose(self, body: int) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+        """``body``'s base position (world) [m] and orientation (xyzw)."""
+        pos, orn = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        return np.array(pos), (float(orn[0]), float(orn[1]), float(orn[2]), float(orn[3]))
+
+    def set_friction(self, body: int, friction: float, link: int = -1) -> None:
+        """Set the Coulomb friction of ``body``'s ``link`` (its base by default)."""
+        if not (math.isfinite(friction) and friction >= 0.0):
+            raise ParameterError("friction", f"must be a finite number >= 0, got {friction!r}")
+        pb.changeDynamics(body, link, lateralFriction=friction, physicsClientId=self.client)
 
     def watch(self, body: int) -> None:
         """Check ``body`` for NaN and for leaving the scene at every step."""

@@ -1,6 +1,7 @@
 """Task kinds: what a task's parameters mean, the points they expand into for an entry,
 and how one trial is run and scored (:mod:`glbench.bench.kinds.base`; one module per
-kind). :data:`KINDS` is the registry.
+kind). :data:`KINDS` is the registry (a plugin adds a kind with :func:`register_kind` or
+the ``glbench.kinds`` entry-point group).
 """
 
 from glbench.bench.kinds.base import Kind, TrialOutcome
@@ -11,6 +12,7 @@ from glbench.bench.kinds.pullout import Pullout
 from glbench.bench.kinds.ring import Ring
 from glbench.bench.kinds.size_range import SizeRange
 from glbench.bench.kinds.squeeze import Squeeze
+from glbench.plugins import Registry
 
 __all__ = [
     "KINDS",
@@ -23,9 +25,18 @@ __all__ = [
     "SizeRange",
     "Squeeze",
     "TrialOutcome",
+    "register_kind",
 ]
 
-KINDS: dict[str, Kind] = {
-    k.name: k for k in (MaxForce(), ModeSwitch(), PickLift(), Pullout(), Ring(), SizeRange(), Squeeze())
-}
-"""The task kinds by name."""
+KINDS: Registry[Kind] = Registry("kinds", "kind")
+"""The task kinds by name (built-ins, then plugins)."""
+for _kind in (MaxForce(), ModeSwitch(), PickLift(), Pullout(), Ring(), SizeRange(), Squeeze()):
+    KINDS.register(_kind.name, _kind)
+
+
+def register_kind(kind: Kind, *, replace: bool = False) -> None:
+    r"""Register ``kind`` under its name (a plugin's kind). A plugin kind may carry
+    ``headlines`` (:class:`glbench.bench.leaderboard.Metric`\ s, its leaderboard columns)
+    and ``cost_s`` (a trial's rough wall time, for the runner's scheduling).
+    """
+    KINDS.register(kind.name, kind, replace=replace)

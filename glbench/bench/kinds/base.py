@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from glbench.bench.entries import Entry
+from glbench.errors import TaskSpecError
 
 __all__ = ["Kind", "TrialOutcome", "err", "force_out_of_range", "integer", "keys", "number", "numbers"]
 
@@ -52,9 +53,7 @@ class Kind(Protocol):
 
 
 def err(task: str, key: str, reason: str) -> Exception:
-    """A :class:`~glbench.bench.spec.TaskSpecError` naming ``params.<key>`` of ``task``."""
-    from glbench.bench.spec import TaskSpecError
-
+    """A :class:`~glbench.errors.TaskSpecError` naming ``params.<key>`` of ``task``."""
     return TaskSpecError(task, f"params.{key}", reason)
 
 
@@ -91,9 +90,9 @@ def force_out_of_range(entry: Entry, force_n: float) -> TrialOutcome | None:
     """The ``out_of_range`` outcome if ``force_n`` is outside the gripper's specified
     grip force range, else None.
     """
-    from glbench.bench.entries import GRIPPERS
+    from glbench.grippers import gripper_spec
 
-    lo, hi = GRIPPERS[entry.gripper].grip_force_range_n
+    lo, hi = gripper_spec(entry.gripper).grip_force_range_n
     if lo <= force_n <= hi:
         return None
     return TrialOutcome("out_of_range", {"set_force_n": force_n, "detail": f"specified for {lo:g}-{hi:g} N"})

@@ -52,8 +52,10 @@ class MaxForce:
 
         if entry.name != reference_entry(entry.gripper):
             return []
+        from glbench.grippers import gripper_spec
+
         dirs = params["direction"]
-        if entry.gripper == "gl-robot":
+        if gripper_spec(entry.gripper).poses_by == "theta1":
             return [{"grasp": "parallel", "theta1_deg": t, "direction": d} for t in params["theta1_deg"] for d in dirs]
         return [{"grasp": "parallel", "size_m": w, "direction": d} for w in params["baseline_gap_m"] for d in dirs]
 
@@ -61,14 +63,15 @@ class MaxForce:
         self, params: dict[str, Any], point: dict[str, Any], seed: int, fidelity: str, entry: Entry
     ) -> TrialOutcome:
         """One grasp at full current, then a reading or a pull."""
-        from glbench.bench.entries import GRIPPERS
-        from glbench.bench.pull import run_pull
-        from glbench.bench.squeeze import run_squeeze, squeeze_bench
         from glbench.control import CurrentLimitClose
         from glbench.errors import InvalidSimulation
+        from glbench.grippers import gripper_spec
         from glbench.sensing.base import Estimate
+        from glbench.trials.pull import run_pull
+        from glbench.trials.squeeze import run_squeeze, squeeze_bench
 
-        full = GRIPPERS[entry.gripper].full_current_a
+        spec = gripper_spec(entry.gripper)
+        full = spec.full_current_a
 
         class _Full:  # the drive's full current, whatever the estimator would say
             name = "full-current"
@@ -79,14 +82,13 @@ class MaxForce:
             def current_for_force(self, force_n: float) -> float:
                 return full
 
-        gl = entry.gripper == "gl-robot"
         try:
             if point["direction"] == "normal":
                 bench = squeeze_bench(
                     entry.gripper,
                     theta1_deg=point.get("theta1_deg"),
                     gap_m=point.get("size_m"),
-                    speed=params["speed_rpm"] if gl else params["baseline_speed_m_s"],
+                    speed=spec.speed(params),
                     fidelity=fidelity,
                     seed=seed,
                 )

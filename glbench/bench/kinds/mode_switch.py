@@ -59,10 +59,11 @@ class ModeSwitch:
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
         """Per cylinder and speed, for GL-Robot's reference entry and mode-reporting estimators."""
-        from glbench.bench.entries import MODE_ESTIMATORS, reference_entry
+        from glbench.bench.entries import ESTIMATORS, reference_entry
+        from glbench.grippers import gripper_spec
 
-        if entry.gripper != "gl-robot" or not (
-            entry.name == reference_entry("gl-robot") or entry.estimator in MODE_ESTIMATORS
+        if "enveloping" not in gripper_spec(entry.gripper).grasps or not (
+            entry.name == reference_entry(entry.gripper) or ESTIMATORS.get(entry.estimator).reports_mode
         ):
             return []
         return [{"theta1_deg": t, "speed_rpm": v} for t in params["theta1_deg"] for v in params["speed_rpm"]]
@@ -72,14 +73,16 @@ class ModeSwitch:
     ) -> TrialOutcome:
         """One close onto a held cylinder."""
         from glbench.bench.entries import make_controller, make_estimator
-        from glbench.bench.pull import Holder, gl_cylinder_bench
         from glbench.errors import InvalidSimulation
+        from glbench.grippers import gripper
         from glbench.objects import object_set
+        from glbench.sim.fixtures import Holder
+        from glbench.trials.loop import ControlLoop
 
         name = f"cylinder_switch_{round(point['theta1_deg'])}deg"
         switch = object_set().spec(name).mode_switch
         assert switch is not None
-        bench = gl_cylinder_bench(name, point["speed_rpm"], fidelity, seed)
+        bench = gripper(entry.gripper).cylinder_bench(point["theta1_deg"], point["speed_rpm"], fidelity, seed)
         true_deg: float | None = None
         predicted_deg: float | None = None
         try:
@@ -87,16 +90,21 @@ class ModeSwitch:
             estimator = make_estimator(entry, bench.squeeze.setup, bench.normal_force_n)
             controller = make_controller(entry, estimator, params["set_force_n"], point["speed_rpm"])
             Holder(rig.world, bench.obj)
-            reading = rig.read()
-            for _ in range(round(params["run_s"] / rig.world.settings.timestep_s)):
-                estimate = estimator.update(reading)
+            loop = ControlLoop(rig, estimator, controller)
+
+            def observe(_: object) -> None:
+                nonlocal predicted_deg, true_deg
+                estimate = loop.estimate
+                assert estimate is not None
                 if predicted_deg is None and estimate.mode == "enveloping" and estimate.theta1_rad is not None:
                     predicted_deg = math.degrees(estimate.theta1_rad)
-                reading = rig.tick(controller.step(reading, estimate))
                 if true_deg is None:
                     truth = rig.truth()  # type: ignore[attr-defined]
                     if max(truth.contacts[f]["proximal"].normal_n for f in ("r", "l")) > self.CONTACT_N:
                         true_deg = math.degrees(truth.theta_rad["r"][0])
+
+            loop.observers.append(observe)
+            loop.run(params["run_s"])
         except InvalidSimulation as exc:
             return TrialOutcome("invalid_simulation", {"detail": str(exc)})
         finally:

@@ -43,9 +43,11 @@ class PickLift:
             for n in names:
                 if n not in objs.names():
                     raise err(task, "objects", f"unknown object {n!r} (see `glbench list objects`)")
-        arm = params.get("arm", "ur5")
-        if arm not in ("ur5", "panda"):
-            raise err(task, "arm", f"must be 'ur5' or 'panda', got {arm!r}")
+        from glbench.robots.arms import ARMS, DEFAULT_ARM
+
+        arm = params.get("arm", DEFAULT_ARM)
+        if arm not in ARMS:
+            raise err(task, "arm", f"must be one of {', '.join(ARMS)}, got {arm!r}")
         out: dict[str, Any] = {
             "lift_m": number(task, "lift_m", params.get("lift_m", 0.15), 0.02, 0.30),
             "hold_s": number(task, "hold_s", params.get("hold_s", 3.0), 0.0, 10.0),
@@ -59,17 +61,19 @@ class PickLift:
             out["objects"] = list(names)
         return out
 
-    ENTRIES = ("gl-robot/model/current-limit", "gl-robot/ms-lstm/force-feedback")
-    """GL-Robot's two ways to close in the pick (:func:`glbench.sim.pick.run_pick`): the
-    planner's current limit (the model's current for the plan's force at the planned
-    width), or force feedback on ``ms-lstm`` under that current. Baseline grippers are
-    not mounted on the arm yet."""
+    CLOSES = (("model", "current-limit"), ("ms-lstm", "force-feedback"))
+    """The (estimator, controller) pairs the pick closes with
+    (:func:`glbench.trials.pick.run_pick`): the planner's current limit (the model's
+    current for the plan's force at the planned width), or force feedback on ``ms-lstm``
+    under that current; for a gripper that goes on the arm (:attr:`GripperSpec.on_arm`:
+    baseline grippers are not mounted on the arm yet)."""
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
         """One point per object and canonical grasp (for the supported entry)."""
+        from glbench.grippers import gripper_spec
         from glbench.objects import object_set
 
-        if entry.name not in self.ENTRIES:
+        if not gripper_spec(entry.gripper).on_arm or (entry.estimator, entry.controller) not in self.CLOSES:
             return []
         objs = object_set()
         names = objs.names(params["category"]) if "category" in params else params["objects"]
@@ -78,9 +82,9 @@ class PickLift:
     def run(
         self, params: dict[str, Any], point: dict[str, Any], seed: int, fidelity: str, entry: Entry
     ) -> TrialOutcome:
-        """One pick-and-lift (:func:`glbench.sim.pick.run_pick`)."""
+        """One pick-and-lift (:func:`glbench.trials.pick.run_pick`)."""
         from glbench.objects import object_set
-        from glbench.sim.pick import run_pick
+        from glbench.trials.pick import run_pick
 
         objs = object_set()
         spec = objs.spec(point["object"])

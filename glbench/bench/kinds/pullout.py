@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 from glbench.bench.entries import Entry
@@ -12,22 +11,16 @@ __all__ = ["PULL_KEYS", "Pullout", "family_angles", "pull_bench", "pull_common",
 
 
 def pull_bench(entry: Entry, point: dict[str, Any], params: dict[str, Any], fidelity: str, seed: int) -> Any:
-    """The pull bench of a point: a baseline's block, GL-Robot's block at θ1 (or at the
-    θ1 whose gap a plate fills), or GL-Robot's graded cylinder.
+    """The pull bench of a point, from the entry's gripper: its block at the point's pose
+    (θ1, or the gap a block or plate fills), or the graded cylinder it wraps.
     """
-    from glbench.bench.pull import baseline_block_bench, gl_block_bench, gl_cylinder_bench
-    from glbench.mechanism import DEFAULT_PARAMS
-    from glbench.sensing.model import theta1_for_gap
+    from glbench.grippers import gripper
 
-    if entry.gripper != "gl-robot":
-        return baseline_block_bench(entry.gripper, point["size_m"], params["baseline_speed_m_s"], fidelity, seed)
+    g = gripper(entry.gripper)
     if point["grasp"] == "enveloping":
-        name = f"cylinder_switch_{round(point['theta1_deg'])}deg"
-        return gl_cylinder_bench(name, params["enveloping_speed_rpm"], fidelity, seed)
-    theta1 = point.get("theta1_deg")
-    if theta1 is None:
-        theta1 = math.degrees(theta1_for_gap(DEFAULT_PARAMS, point["size_m"]))
-    return gl_block_bench(theta1, params["speed_rpm"], fidelity, seed)
+        return g.cylinder_bench(point["theta1_deg"], params["enveloping_speed_rpm"], fidelity, seed)
+    pose: dict[str, float] = {k: point[k] for k in ("theta1_deg", "size_m") if k in point}
+    return g.block_bench(pose, g.spec.speed(params), fidelity, seed)
 
 
 def pull_trial(
@@ -45,8 +38,8 @@ def pull_trial(
     figures.
     """
     from glbench.bench.entries import make_controller, make_estimator
-    from glbench.bench.pull import run_pull
     from glbench.errors import InvalidSimulation
+    from glbench.trials.pull import run_pull
 
     bench = pull_bench(entry, point, params, fidelity, seed)
     try:
@@ -162,17 +155,22 @@ class Pullout:
         }
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
-        """GL-Robot: per θ1, set force and direction; a baseline: per gap (parallel only)."""
+        """Per pose (θ1, or gap as the gripper's spec poses it), set force and direction;
+        enveloping only for a gripper that wraps.
+        """
+        from glbench.grippers import gripper_spec
+
         g, forces, dirs = params["grasp"], params["set_force_n"], params["direction"]
-        if entry.gripper == "gl-robot":
+        spec = gripper_spec(entry.gripper)
+        if g not in spec.grasps:
+            return []
+        if g == "enveloping" or spec.poses_by == "theta1":
             return [
                 {"grasp": g, "theta1_deg": t, "set_force_n": f, "direction": d}
                 for t in params["theta1_deg"]
                 for f in forces
                 for d in dirs
             ]
-        if g == "enveloping":
-            return []
         return [
             {"grasp": g, "size_m": w, "set_force_n": f, "direction": d}
             for w in params["baseline_gap_m"]

@@ -54,10 +54,11 @@ class Ring:
     ) -> TrialOutcome:
         """One squeeze of the ring."""
         from glbench.bench.entries import make_controller, make_estimator
-        from glbench.bench.ring import RING, ring_bench
-        from glbench.bench.squeeze import run_squeeze
         from glbench.errors import InvalidSimulation
+        from glbench.grippers import gripper
         from glbench.objects import object_set
+        from glbench.trials.ring import RING
+        from glbench.trials.squeeze import run_squeeze
 
         force = point["set_force_n"]
         refused = force_out_of_range(entry, force)
@@ -65,8 +66,8 @@ class Ring:
             return refused
         law = object_set().spec(RING).compliant
         assert law is not None
-        gl = entry.gripper == "gl-robot"
-        bench = ring_bench(entry.gripper, params["speed_rpm"] if gl else params["baseline_speed_m_s"], fidelity, seed)
+        g = gripper(entry.gripper)
+        bench = g.ring_bench(g.spec.speed(params), fidelity, seed)
         try:
             sq = bench.squeeze
             estimator = make_estimator(entry, sq.setup, sq.sensor_force_n)

@@ -44,11 +44,11 @@ class SizeRange:
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
         """Every plate that fits the gripper's stroke; GL-Robot also every cylinder."""
-        from glbench.bench.entries import GRIPPERS
+        from glbench.grippers import gripper_spec
 
-        stroke = GRIPPERS[entry.gripper].stroke_m
-        pts = [{"grasp": "parallel", "size_m": w, "direction": "axial"} for w in params["sizes_m"] if w < stroke]
-        if entry.gripper == "gl-robot":
+        spec = gripper_spec(entry.gripper)
+        pts = [{"grasp": "parallel", "size_m": w, "direction": "axial"} for w in params["sizes_m"] if w < spec.stroke_m]
+        if "enveloping" in spec.grasps:
             pts += [{"grasp": "enveloping", "theta1_deg": t, "direction": "axial"} for t in params["cylinders_deg"]]
         return pts
 
@@ -56,10 +56,10 @@ class SizeRange:
         self, params: dict[str, Any], point: dict[str, Any], seed: int, fidelity: str, entry: Entry
     ) -> TrialOutcome:
         """One grasp and hold check."""
-        from glbench.bench.entries import GRIPPERS
+        from glbench.grippers import gripper_spec
         from glbench.objects import object_set
 
-        force = min(params["set_force_n"], GRIPPERS[entry.gripper].grip_force_range_n[1])
+        force = min(params["set_force_n"], gripper_spec(entry.gripper).grip_force_range_n[1])
         if point["grasp"] == "enveloping":
             size = object_set().spec(f"cylinder_switch_{round(point['theta1_deg'])}deg").size_m[0]
         else:

@@ -86,10 +86,13 @@ class Squeeze:
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
         """GL-Robot: one point per θ1 and set force; a baseline: per gap and set force."""
-        if entry.gripper == "gl-robot":
-            return [{"theta1_deg": t, "set_force_n": f} for t in params["theta1_deg"] for f in params["set_force_n"]]
-        if params["grasp"] == "enveloping":
+        from glbench.grippers import gripper_spec
+
+        spec = gripper_spec(entry.gripper)
+        if params["grasp"] not in spec.grasps:
             return []
+        if params["grasp"] == "enveloping" or spec.poses_by == "theta1":
+            return [{"theta1_deg": t, "set_force_n": f} for t in params["theta1_deg"] for f in params["set_force_n"]]
         return [{"gap_m": g, "set_force_n": f} for g in params["baseline_gap_m"] for f in params["set_force_n"]]
 
     def run(
@@ -97,22 +100,25 @@ class Squeeze:
     ) -> TrialOutcome:
         """One squeeze of the force sensor."""
         from glbench.bench.entries import make_controller, make_estimator
-        from glbench.bench.squeeze import enveloping_bench, run_squeeze, squeeze_bench
         from glbench.errors import InvalidSimulation
+        from glbench.grippers import gripper_spec
+        from glbench.trials.pull import enveloping_bench
+        from glbench.trials.squeeze import run_squeeze, squeeze_bench
 
         force = point["set_force_n"]
         refused = force_out_of_range(entry, force)
         if refused is not None:
             return refused
-        gl = entry.gripper == "gl-robot"
         if params["grasp"] == "enveloping":
-            bench = enveloping_bench(point["theta1_deg"], params["enveloping_speed_rpm"], fidelity, seed)
+            bench = enveloping_bench(
+                point["theta1_deg"], params["enveloping_speed_rpm"], fidelity, seed, gripper=entry.gripper
+            )
         else:
             bench = squeeze_bench(
                 entry.gripper,
                 theta1_deg=point.get("theta1_deg"),
                 gap_m=point.get("gap_m"),
-                speed=params["speed_rpm"] if gl else params["baseline_speed_m_s"],
+                speed=gripper_spec(entry.gripper).speed(params),
                 fidelity=fidelity,
                 seed=seed,
             )

@@ -23,13 +23,15 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
 
-from glbench.bench.squeeze import SENSOR_MOUNT, START_CLEARANCE_M, SqueezeBench
 from glbench.control import Controller
 from glbench.sensing.base import Estimator, GraspSetup
+from glbench.sim.baseline import BaselineGripper
+from glbench.sim.fixtures import Holder
 from glbench.sim.gl_robot import GLRobotBody
-from glbench.sim.world import World
+from glbench.sim.world import World, euler_quaternion, quaternion_product, rotation_matrix
+from glbench.trials.loop import ControlLoop
+from glbench.trials.squeeze import SENSOR_MOUNT, START_CLEARANCE_M, SqueezeBench
 
 __all__ = [
     "BLOCK_FRICTION",
@@ -39,6 +41,7 @@ __all__ = [
     "PullBench",
     "PullResult",
     "baseline_block_bench",
+    "enveloping_bench",
     "gl_block_bench",
     "gl_cylinder_bench",
     "gl_pinch",
@@ -112,14 +115,14 @@ def _settings(fidelity: str) -> object:
     return s.with_(gravity_m_s2=0.0, solver_iterations=max(s.solver_iterations, PULL_SOLVER_ITERATIONS))
 
 
-def _box(world: World, size_m: tuple[float, float, float], centre_world: np.ndarray, orn: tuple) -> int:
-    c = world.client
-    half = [0.5 * s for s in size_m]
-    shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+def _box(
+    world: World, size_m: tuple[float, float, float], centre_world: np.ndarray, orn: tuple, friction_scale: float = 1.0
+) -> int:
+    """A printed test block with the dynamometer's hook, its friction scaled by ``friction_scale``."""
+    half = (0.5 * size_m[0], 0.5 * size_m[1], 0.5 * size_m[2])
     mass = BLOCK_DENSITY_KG_M3 * size_m[0] * size_m[1] * size_m[2] + HOOK_KG
-    body = pb.createMultiBody(mass, shape, -1, list(centre_world), list(orn), physicsClientId=c)
-    pb.changeDynamics(body, -1, lateralFriction=BLOCK_FRICTION, physicsClientId=c)
-    return int(body)
+    centre = (float(centre_world[0]), float(centre_world[1]), float(centre_world[2]))
+    return world.add_box(half, centre, orientation_xyzw=orn, mass_kg=mass, friction=BLOCK_FRICTION * friction_scale)
 
 
 @dataclass(frozen=True)
@@ -156,7 +159,7 @@ def gl_pinch(world: World, fidelity: str, theta1_rad: float, open_deg: float = 1
     )
     mid = pad_point_hand(P, (theta1_rad, P.alpha_parallel_rad - theta1_rad, 0.0), 3, 0.5 * P.l3_m)
     pos, orn = SIDEWAYS
-    rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
+    rot = rotation_matrix(orn)
     centre = np.array(pos) + rot @ np.array([0.0, 0.0, mid[2]])
     return GLPinch(robot, start, 2.0 * float(mid[0]), centre, rot)
 
@@ -173,9 +176,7 @@ def gl_block_bench(
     world = World(_settings(fidelity), seed=seed, table=False)  # type: ignore[arg-type]
     pinch = gl_pinch(world, fidelity, math.radians(theta1_deg), open_deg)
     gap = pinch.gap_m
-    obj = _box(world, (gap, BLOCK_DEPTH_M, BLOCK_HEIGHT_M), pinch.centre_world_m, SIDEWAYS[1])
-    if friction_scale != 1.0:
-        pb.changeDynamics(obj, -1, lateralFriction=BLOCK_FRICTION * friction_scale, physicsClientId=world.client)
+    obj = _box(world, (gap, BLOCK_DEPTH_M, BLOCK_HEIGHT_M), pinch.centre_world_m, SIDEWAYS[1], friction_scale)
     return _gl_bench(world, pinch.robot, obj, gap, pinch.start_theta1_rad, speed_rpm, seed, GripperRig)
 
 
@@ -212,7 +213,6 @@ def gl_cylinder_bench(
     spec = object_set().spec(cylinder)
     radius, length = 0.5 * spec.size_m[0], spec.size_m[2]
     world = World(_settings(fidelity), seed=seed, table=False)  # type: ignore[arg-type]
-    c = world.client
     if spec.mode_switch is None:
         raise ParameterError("cylinder", f"{cylinder!r} is not a graded cylinder of the mode-switch family")
     # parallel mode until 3° before the switch (closing from fully open at 60 rpm would
@@ -220,14 +220,14 @@ def gl_cylinder_bench(
     t0 = max(P.theta1_min_rad, spec.mode_switch.theta1_rad - math.radians(start_before_deg))
     robot = robot_class(fidelity)(world, P, T_flange_to_world=SIDEWAYS, theta=(t0, P.alpha_parallel_rad - t0, 0.0))
     pos, orn = SIDEWAYS
-    rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
+    rot = rotation_matrix(orn)
     centre = np.array(pos) + rot @ np.array([0.0, 0.0, BODY.palm_height_m + CENTER_HEIGHT_M + radial_offset_m])
     # a primitive's axis is its local z: turned onto the hand's y (the joint axes)
-    axis_orn = pb.multiplyTransforms((0, 0, 0), orn, (0, 0, 0), pb.getQuaternionFromEuler([math.pi / 2, 0, 0]))[1]
-    shape = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=radius, height=length, physicsClientId=c)
-    mass = spec.mass_kg * mass_scale + HOOK_KG
-    obj = pb.createMultiBody(mass, shape, -1, list(centre), list(axis_orn), physicsClientId=c)
-    pb.changeDynamics(obj, -1, lateralFriction=spec.friction * friction_scale, physicsClientId=c)
+    axis_orn = quaternion_product(orn, euler_quaternion((0.5 * math.pi, 0.0, 0.0)))
+    obj = world.add_cylinder(
+        radius, length, (float(centre[0]), float(centre[1]), float(centre[2])), orientation_xyzw=axis_orn,
+        mass_kg=spec.mass_kg * mass_scale + HOOK_KG, friction=spec.friction * friction_scale,
+    )  # fmt: skip
     dynamometer = CylinderDynamometer(world, int(obj), robot.body, robot.link)
     return _gl_bench(world, robot, int(obj), 2.0 * radius, t0, speed_rpm, seed, GripperRig, dynamometer.reading_n)
 
@@ -254,13 +254,30 @@ def _gl_bench(world, robot, obj, gap, start, speed_rpm, seed, rig_class, reading
     return PullBench(bench, obj, SIDEWAYS, (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), normal, mode)
 
 
-def baseline_block_bench(gripper: str, gap_m: float, speed_m_s: float, fidelity: str, seed: int) -> PullBench:
-    """A baseline pinching a block ``gap_m`` thick between its pads."""
-    from glbench.bench.squeeze import open_baseline
+def enveloping_bench(
+    theta1_deg: float, speed_rpm: float, fidelity: str, seed: int, *, gripper: str = "gl-robot"
+) -> SqueezeBench:
+    """``gripper`` (GL-Robot by default) about to wrap the graded cylinder that switches at
+    ``theta1_deg``, the cylinder fixed on its mount (the multi-point set-up, Fig. 10-D); the sensor is the
+    cylinder's dynamometer (:class:`glbench.sim.instruments.CylinderDynamometer`: a
+    finger's phalanges summed, the mean of the two fingers, at 0.1 N).
+    """
+    from glbench.grippers import gripper as find
+
+    pull = find(gripper).cylinder_bench(theta1_deg, speed_rpm, fidelity, seed)
+    Holder(pull.squeeze.rig.world, pull.obj)
+    return pull.squeeze
+
+
+def baseline_block_bench(
+    cls: type[BaselineGripper], gap_m: float, speed_m_s: float, fidelity: str, seed: int
+) -> PullBench:
+    """Baseline ``cls`` pinching a block ``gap_m`` thick between its pads."""
     from glbench.sim.baseline import BaselineRig
+    from glbench.trials.squeeze import open_baseline
 
     world = World(_settings(fidelity), seed=seed, table=False)  # type: ignore[arg-type]
-    g = open_baseline(gripper, world, gap_m, "block")
+    g = open_baseline(cls, world, gap_m, "block")
     closing = np.asarray(g.closing_axis_hand)
     axial = np.cross(closing, [0.0, 0.0, 1.0])
     size = [BLOCK_DEPTH_M, BLOCK_DEPTH_M, BLOCK_HEIGHT_M]
@@ -277,28 +294,6 @@ def baseline_block_bench(gripper: str, gap_m: float, speed_m_s: float, fidelity:
     bench = SqueezeBench(rig, GraspSetup(gap_m), normal, speed_rpm)
     radial = (0.0, 0.0, 1.0)
     return PullBench(bench, obj, SENSOR_MOUNT, radial, tuple(float(a) for a in axial), normal, lambda: "parallel")  # type: ignore[arg-type]
-
-
-class Holder:
-    """The fixture holding the object where it was put while the fingers close (the
-    paper's objects sit on the dynamometer's rod or a fixture): a fixed constraint to the
-    world, released when the pull starts. An under-actuated finger's proximal contact
-    pushes a free object out of the hand before the finger can wrap it; held, the
-    proximal phalanx stops and the grasp switches to enveloping, as on the bench.
-    """
-
-    def __init__(self, world: World, body: int) -> None:
-        self.world, self.body = world, body
-        c = world.client
-        pos, orn = pb.getBasePositionAndOrientation(body, physicsClientId=c)
-        self.constraint = pb.createConstraint(
-            body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], list(pos),
-            childFrameOrientation=list(orn), physicsClientId=c,
-        )  # fmt: skip
-
-    def release(self) -> None:
-        """Let the object go."""
-        pb.removeConstraint(self.constraint, physicsClientId=self.world.client)
 
 
 @dataclass(frozen=True)
@@ -341,44 +336,44 @@ def run_pull(
     from glbench.sim.instruments import Dynamometer
 
     rig = bench.squeeze.rig
-    dt = rig.world.settings.timestep_s
-    reading = rig.read()
-    estimate = estimator.update(reading)
-    holder = Holder(rig.world, bench.obj)
-    check_every = max(1, round(TOUCH_CHECK_S / dt))
+    world = rig.world
+    loop = ControlLoop(rig, estimator, controller)
+    holder = Holder(world, bench.obj)
+    check_every = max(1, round(TOUCH_CHECK_S / loop.dt_s))
     touched = False
-    for i in range(round(grasp_s / dt)):
-        estimate = estimator.update(reading)
-        reading = rig.tick(controller.step(reading, estimate))
+
+    def touch(i: int) -> bool:
+        nonlocal touched
         if not touched and i % check_every == check_every - 1:
             touched = bench.normal_force_n() > 0.0
+        return False
+
+    loop.run(grasp_s, until=touch)
     # the fixture lets go; the grasp alone must hold the object (it may reseat) for
     # RELEASE_S, and be at rest, before the pull
     holder.release()
-    n_release = round(RELEASE_S / dt)
-    n_check = round(HELD_WINDOW_S / dt)
+    n_release = loop.steps(RELEASE_S)
+    n_check = loop.steps(HELD_WINDOW_S)
     before = np.zeros(3)
     for i in range(n_release):
         if i == n_release - n_check:
-            before = np.array(pb.getBasePositionAndOrientation(bench.obj, physicsClientId=rig.world.client)[0])
-        estimate = estimator.update(reading)
-        reading = rig.tick(controller.step(reading, estimate))
+            before = world.base_pose(bench.obj)[0]
+        loop.tick()
     normal, mode = bench.normal_force_n(), bench.mode()
-    after = np.array(pb.getBasePositionAndOrientation(bench.obj, physicsClientId=rig.world.client)[0])
+    after = world.base_pose(bench.obj)[0]
+    estimate = loop.estimate.force_n if loop.estimate is not None else 0.0
     if float(np.linalg.norm(after - before)) > HELD_SPEED_M_S * HELD_WINDOW_S or normal <= 0.0:
-        return PullResult(normal, estimate.force_n, mode, 0.0, True, touched)
+        return PullResult(normal, estimate, mode, 0.0, True, touched)
     pos, orn = bench.T_hand_to_world
-    rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
     d_hand = bench.radial_hand if direction == "radial" else bench.axial_hand
-    gauge = Dynamometer(rig.world, bench.obj, rot @ np.asarray(d_hand), lambda: pos, rate_m_s=rate_m_s)
+    gauge = Dynamometer(world, bench.obj, rotation_matrix(orn) @ np.asarray(d_hand), lambda: pos, rate_m_s=rate_m_s)
+    loop.before_step.append(gauge.before_step)
     # the stretch the cap needs, at the carriage's rate, and as long again for the slip
-    for _ in range(round(2.0 * cap_n / gauge.k / rate_m_s / dt) + 1):
-        estimate = estimator.update(reading)
-        command = controller.step(reading, estimate)
-        gauge.before_step()
-        reading = rig.tick(command)
+    for _ in range(round(2.0 * cap_n / gauge.k / rate_m_s / loop.dt_s) + 1):
+        loop.tick()
         if gauge.slipped or gauge.max_reading_n >= cap_n:
             break
     slipped = gauge.slip_force_n is not None and gauge.slip_force_n < cap_n
     payload = gauge.slip_force_n if slipped and gauge.slip_force_n is not None else min(gauge.max_reading_n, cap_n)
-    return PullResult(normal, estimate.force_n, mode, payload, slipped, True)
+    assert loop.estimate is not None
+    return PullResult(normal, loop.estimate.force_n, mode, payload, slipped, True)

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from glbench.control import Controller, ForceFeedbackClose
+from glbench.control import ForceFeedbackClose
 from glbench.description.gl_robot import FINGERS
 from glbench.driver import DriverCommand, DriverReading, MotorDriver
 from glbench.errors import InvalidSimulation, KinematicsError, ParameterError
@@ -54,6 +54,7 @@ from glbench.sim.rig import GripperRig
 from glbench.sim.settings import settings_for
 from glbench.sim.truth import TruthSample
 from glbench.sim.world import World
+from glbench.trials.loop import ControlLoop
 
 __all__ = [
     "CONTROLLERS",
@@ -294,9 +295,9 @@ fidelity's 50 solver iterations the contact impulse alternates from step to step
 not load; 5 ms is 10 steps and still resolves an impact (a pad stops in ~20 ms)."""
 
 
-class _Trial:
-    """The rig stepped at the control rate, with the peak of the windowed squeeze force
-    tracked (:data:`SQUEEZE_WINDOW_S`).
+class _SqueezePeak:
+    """The peak of the windowed squeeze force (:data:`SQUEEZE_WINDOW_S`), observed after
+    every tick (ground truth, for scoring).
     """
 
     def __init__(self, rig: GripperRig) -> None:
@@ -304,59 +305,37 @@ class _Trial:
         self.peak_n = 0.0
         self._window: deque[float] = deque(maxlen=max(1, round(SQUEEZE_WINDOW_S / rig.world.settings.timestep_s)))
 
-    def tick(self, command: DriverCommand) -> DriverReading:
-        reading = self.rig.tick(command)
+    def observe(self, reading: DriverReading) -> None:
         self._window.append(squeeze_n(self.rig.truth()))
         self.peak_n = max(self.peak_n, sum(self._window) / self._window.maxlen)  # type: ignore[operator]
-        return reading
-
-    def steps(self, duration_s: float) -> range:
-        """The control ticks in ``duration_s``."""
-        return range(round(duration_s / self.rig.world.settings.timestep_s))
-
-    def run(self, command: DriverCommand, duration_s: float) -> None:
-        for _ in self.steps(duration_s):
-            self.tick(command)
 
 
-class _Grip:
-    """The close and the grip after it: the plan's constant current-limit command at
-    :data:`SPEED_RPM`, or — given ``feedback_rpm`` — GL-Robot's sensorless force
-    feedback: the ``ms-lstm`` estimate of every reading stops a close at ``feedback_rpm``
-    at the plan's force, under the plan's current should it come late. A ``gentle`` close
-    (a fragile object's) also reads the closing current's fall below its free-closing
-    level (:class:`~glbench.sensing.dip.DipWatch`: the springs assist the nut, so a light
-    grip first unloads the screw) and stops on the larger estimate. At 60 rpm that reading
-    took the noise for a contact on 9 of 61 grasps (the cube's side pinch and 8 graded
-    cylinders stopped untouched), so a close at speed does without it.
+def _grip(loop: ControlLoop, plan: GraspPlan, feedback_rpm: float | None, gentle: bool = False) -> None:
+    """Start the close and the grip after it on ``loop``: the plan's constant
+    current-limit command at :data:`SPEED_RPM`, or — given ``feedback_rpm`` — GL-Robot's
+    sensorless force feedback: the ``ms-lstm`` estimate of every reading stops a close at
+    ``feedback_rpm`` at the plan's force, under the plan's current should it come late. A
+    ``gentle`` close (a fragile object's) also reads the closing current's fall below its
+    free-closing level (:class:`~glbench.sensing.dip.DipWatch`: the springs assist the
+    nut, so a light grip first unloads the screw) and stops on the larger estimate. At
+    60 rpm that reading took the noise for a contact on 9 of 61 grasps (the cube's side
+    pinch and 8 graded cylinders stopped untouched), so a close at speed does without it.
     """
-
-    def __init__(self, plan: GraspPlan, feedback_rpm: float | None, gentle: bool = False) -> None:
-        self.command = DriverCommand(speed_rpm=SPEED_RPM, current_limit_a=plan.current_limit_a)
-        self.feedback: tuple[Estimator, Controller] | None = None
-        if feedback_rpm is not None:
-            # still for the first tick: the controller commands from the first reading on
-            self.command = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
-            setup = GraspSetup(plan.width_m, start_theta1_rad=plan.theta1_open_rad)
-            close = ForceFeedbackClose(plan.force_n, feedback_rpm, plan.current_limit_a)
-            estimator: Estimator = MSLSTMEstimator(setup)
-            self.feedback = (DipWatch(estimator) if gentle else estimator, close)
-
-    def tick(self, trial: _Trial) -> DriverReading:
-        reading = trial.tick(self.command)
-        if self.feedback is not None:
-            estimator, controller = self.feedback
-            self.command = controller.step(reading, estimator.update(reading))
-        return reading
-
-    def run(self, trial: _Trial, duration_s: float) -> None:
-        for _ in trial.steps(duration_s):
-            self.tick(trial)
+    if feedback_rpm is None:
+        loop.hold(DriverCommand(speed_rpm=SPEED_RPM, current_limit_a=plan.current_limit_a))
+        return
+    setup = GraspSetup(plan.width_m, start_theta1_rad=plan.theta1_open_rad)
+    close = ForceFeedbackClose(plan.force_n, feedback_rpm, plan.current_limit_a)
+    estimator: Estimator = MSLSTMEstimator(setup)
+    # the fingers stand still for the grip's first tick; the controller commands from
+    # the first reading of the grip on
+    still = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
+    loop.drive(DipWatch(estimator) if gentle else estimator, close, first=still)
 
 
 def _follow(sim: ArmSim, path: list[np.ndarray], tick: Callable[[], object], step_s: float, dt_s: float) -> None:
     """Move the arm along ``path`` (joint waypoints ``step_s`` apart in time), its
-    set-points interpolated at every control tick (``tick`` steps the trial once): a
+    set-points interpolated at every control tick (``tick`` steps the loop once): a
     real arm's trajectory is continuous. Set-points that jump from waypoint to waypoint
     load a grasped object with each jump (the egg's vertical acceleration in the lift,
     averaged over 20 ms, peaked at 23 m/s² with 10 ms jumps of 2 mm).
@@ -487,7 +466,7 @@ def run_pick(
     world = World(settings_for(fidelity), seed=seed)
     dt = world.settings.timestep_s
     lifted = 0.0
-    trial: _Trial | None = None
+    peak: _SqueezePeak | None = None
     try:
         # 120 mm back along the approach (straight above without a tilt)
         approach = kin.pointing_down(tcp, plan.yaw_rad, plan.tilt_rad)
@@ -496,32 +475,34 @@ def run_pick(
         sim = ArmSim(world, kin, above, params, hand_theta=(plan.theta1_open_rad, float(t2), float(t3)))
         obj = load_object(world, objs, name, (float(place[0]), float(place[1])), rest_pose=grasp.rest_pose)
         rig = GripperRig(world, sim.gripper, MotorDriver(params, seed=seed), obj=obj.body, actors=[sim, obj])
-        trial = _Trial(rig)
-        hold = DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a)
-        trial.run(hold, 0.3)
+        loop = ControlLoop(rig, command=DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a))
+        peak = _SqueezePeak(rig)
+        loop.observers.append(peak.observe)
+        loop.run(0.3)
         start_z = obj.com_m()[2]
-        _follow(sim, kin.straight_line(above, tcp, step_m=0.005), lambda: trial.tick(hold), 0.01, dt)
-        trial.run(hold, 0.2)
+        _follow(sim, kin.straight_line(above, tcp, step_m=0.005), loop.tick, 0.01, dt)
+        loop.run(0.2)
         if plan.theta1_contact_rad is not None:
             # fast to FAST_STOP_M a side short of the object (the model's nut travel), then slow
             near = theta1_for_gap(params, plan.width_m + 2.0 * FAST_STOP_M)
             nut = parallel_nut_position(params, np.array([near, plan.theta1_open_rad]))
             travel = float(abs(nut[0] - nut[1]))
             target = 2.0 * math.pi * travel / params.lead_screw_pitch_m
-            trial.run(
-                DriverCommand(speed_rpm=FAST_RPM, current_limit_a=FAST_CURRENT_A, target_position_rad=target), 1.0
-            )
-        grip = _Grip(plan, feedback_rpm, gentle=spec.fragile is not None)
+            loop.hold(DriverCommand(speed_rpm=FAST_RPM, current_limit_a=FAST_CURRENT_A, target_position_rad=target))
+            loop.run(1.0)
+        _grip(loop, plan, feedback_rpm, gentle=spec.fragile is not None)
         quiet = 0
-        for _ in range(round(6.0 / dt)):
-            reading = grip.tick(trial)
+
+        def settled(_: int) -> bool:  # touching and still for 0.3 s
+            nonlocal quiet
             touching = rig.truth().total_normal_n() > 0.0
-            quiet = quiet + 1 if (touching and abs(reading.velocity_rad_s) < 1.0) else 0
-            if quiet * dt > 0.3:
-                break
+            quiet = quiet + 1 if (touching and abs(loop.reading.velocity_rad_s) < 1.0) else 0
+            return quiet * dt > 0.3
+
+        loop.run(6.0, until=settled)
         if rig.truth().total_normal_n() <= 0.0:
             return PickResult(
-                name, grasp.name, "no_contact", 0.0, trial.peak_n, 0.0, "none", plan, distance_m=distance
+                name, grasp.name, "no_contact", 0.0, peak.peak_n, 0.0, "none", plan, distance_m=distance
             )  # fmt: skip
         grasped_q = obj.frame_pose()[1]
         held_m = np.asarray(plan.held_m) + place
@@ -532,9 +513,9 @@ def run_pick(
             return held()[2] - held_z0 >= 0.9 * lift_m and not obj.on_table()
 
         lift = kin.straight_line(sim.target, tcp + np.array([0.0, 0.0, lift_m]), step_m=LIFT_STEP_M)
-        _follow(sim, lift, lambda: grip.tick(trial), 0.01, dt)
+        _follow(sim, lift, loop.tick, 0.01, dt)
         held_after_lift = still_held()
-        grip.run(trial, hold_s)
+        loop.run(hold_s)
         held_after_hold = still_held()
         excursion = 0.0
         if shake_m > 0.0:
@@ -545,17 +526,17 @@ def run_pick(
 
             def shaken() -> None:
                 nonlocal excursion
-                grip.tick(trial)
+                loop.tick()
                 excursion = max(excursion, abs(float(np.dot(np.asarray(held()) - centre, side))))
 
             for target in [top + sign * shake_m * side for _ in range(shake_cycles) for sign in (1.0, -1.0)] + [top]:
                 _follow(sim, kin.straight_line(sim.target, target, step_m=SHAKE_STEP_M), shaken, 0.01, dt)
-            grip.run(trial, 0.3)
+            loop.run(0.3)
         truth = rig.truth()
         lifted = held()[2] - held_z0
         com_rise = obj.com_m()[2] - start_z
         rotation = _angle_between(grasped_q, obj.frame_pose()[1])
-        if spec.fragile is not None and trial.peak_n > spec.fragile.crush_force_n:
+        if spec.fragile is not None and peak.peak_n > spec.fragile.crush_force_n:
             outcome = "crushed"
         elif not held_after_lift:
             outcome = "slipped_in_lift"
@@ -566,16 +547,16 @@ def run_pick(
         else:
             outcome = "lifted"
         return PickResult(
-            name, grasp.name, outcome, float(lifted), trial.peak_n, squeeze_n(truth), truth.mode("r"), plan,
+            name, grasp.name, outcome, float(lifted), peak.peak_n, squeeze_n(truth), truth.mode("r"), plan,
             shake_excursion_m=excursion, rotation_rad=rotation, com_rise_m=com_rise, distance_m=distance,
         )  # fmt: skip
     except InvalidSimulation as e:
-        peak = trial.peak_n if trial is not None else 0.0
+        peak_n = peak.peak_n if peak is not None else 0.0
         # a fragile object that broke first is crushed: what the simulation of an intact
         # shell did after that is moot
-        crushed = spec.fragile is not None and peak > spec.fragile.crush_force_n
+        crushed = spec.fragile is not None and peak_n > spec.fragile.crush_force_n
         return PickResult(
-            name, grasp.name, "crushed" if crushed else "invalid_simulation", float(lifted), peak, 0.0, "none", plan,
+            name, grasp.name, "crushed" if crushed else "invalid_simulation", float(lifted), peak_n, 0.0, "none", plan,
             str(e), distance_m=distance,
         )  # fmt: skip
     finally:

@@ -3,9 +3,8 @@ GL-Robot — the sensor's centre at the distal midpoints when θ1 reaches the mo
 angle; a sensor block between the pads at a stated gap for the baselines) and the
 control loop that runs an entry's estimator and controller on it.
 
-The loop is DESIGN §3's: read the driver, update the estimator, step the controller,
-apply the command, step the physics; the force sensor's reading (ground truth) is
-recorded for scoring only.
+The squeeze runs on :class:`~glbench.trials.loop.ControlLoop`; the force sensor's
+reading (ground truth) is recorded for scoring only.
 """
 
 from __future__ import annotations
@@ -13,20 +12,19 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol
 
 from glbench.control import Controller
-from glbench.driver.types import DriverCommand, DriverReading
 from glbench.sensing.base import Estimator, GraspSetup
 from glbench.sim.baseline import BaselineGripper
 from glbench.sim.world import World
+from glbench.trials.loop import ControlLoop, Rig
 
 __all__ = [
     "SENSOR_MOUNT",
     "SqueezeBench",
     "SqueezeResult",
-    "baseline_class",
-    "enveloping_bench",
+    "baseline_squeeze_bench",
+    "gl_robot_squeeze_bench",
     "open_baseline",
     "run_squeeze",
     "squeeze_bench",
@@ -37,14 +35,6 @@ SENSOR_MOUNT = ((0.0, 0.0, 0.3), (0.0, 0.0, 0.0, 1.0))
 loads neither the slide nor the finger joints along the closing direction."""
 START_CLEARANCE_M = 0.002
 """A baseline starts 2 mm a side open of the sensor (GL-Robot starts 1.5° of θ1 open)."""
-
-
-class _Rig(Protocol):
-    world: World
-
-    def read(self) -> DriverReading: ...
-
-    def tick(self, command: DriverCommand | None = None) -> DriverReading: ...
 
 
 @dataclass
@@ -59,7 +49,7 @@ class SqueezeBench:
         speed_rpm: the motor speed of the task's closing speed.
     """
 
-    rig: _Rig
+    rig: Rig
     setup: GraspSetup
     sensor_force_n: Callable[[], float]
     speed_rpm: float
@@ -68,17 +58,23 @@ class SqueezeBench:
 def squeeze_bench(
     gripper: str, *, theta1_deg: float | None, gap_m: float | None, speed: float, fidelity: str, seed: int
 ) -> SqueezeBench:
-    """The force-sensor set-up for ``gripper``: GL-Robot at θ1 = ``theta1_deg`` closing at
-    ``speed`` rpm, a baseline at ``gap_m`` closing the gap at ``speed`` m/s.
+    """The force-sensor set-up for registered ``gripper`` (:func:`glbench.grippers.gripper`):
+    at θ1 = ``theta1_deg`` or at ``gap_m``, as its spec poses it, closing at ``speed``
+    (rpm or m/s).
     """
-    if gripper == "gl-robot":
-        assert theta1_deg is not None
-        return _gl_robot_bench(theta1_deg, speed, fidelity, seed)
-    assert gap_m is not None
-    return _baseline_bench(gripper, gap_m, speed, fidelity, seed)
+    from glbench.grippers import gripper as find
+
+    g = find(gripper)
+    pose = {"theta1_deg": theta1_deg} if g.spec.poses_by == "theta1" else {"gap_m": gap_m}
+    if None in pose.values():
+        from glbench.errors import ParameterError
+
+        raise ParameterError(next(iter(pose)), f"{gripper!r} states its squeeze pose by {next(iter(pose))}")
+    return g.squeeze_bench(pose, speed, fidelity, seed)  # type: ignore[arg-type]
 
 
-def _gl_robot_bench(theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> SqueezeBench:
+def gl_robot_squeeze_bench(theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> SqueezeBench:
+    """GL-Robot on the force sensor whose centre meets the distal midpoints at θ1 (Fig. 10-A)."""
     from glbench.mechanism.workspace import parallel_gap
     from glbench.sim.agreement import pinch_rig
     from glbench.sim.instruments import ForceSensor, quantise
@@ -97,17 +93,8 @@ def _gl_robot_bench(theta1_deg: float, speed_rpm: float, fidelity: str, seed: in
     return SqueezeBench(rig, GraspSetup(gap, start), force, speed_rpm)
 
 
-def baseline_class(name: str) -> type[BaselineGripper]:
-    """The simulation class of baseline gripper ``name``."""
-    from glbench.sim.franka_hand import FrankaHand
-    from glbench.sim.robotiq_like import Robotiq2F85Like
-
-    classes: dict[str, type[BaselineGripper]] = {"robotiq-2f85-like": Robotiq2F85Like, "parallel-jaw": FrankaHand}
-    return classes[name]
-
-
-def open_baseline(name: str, world: World, object_gap_m: float, what: str) -> BaselineGripper:
-    """Baseline ``name`` at :data:`SENSOR_MOUNT` in ``world``, its pads
+def open_baseline(cls: type[BaselineGripper], world: World, object_gap_m: float, what: str) -> BaselineGripper:
+    """Baseline ``cls`` at :data:`SENSOR_MOUNT` in ``world``, its pads
     :data:`START_CLEARANCE_M` a side open of an object ``object_gap_m`` wide.
 
     Raises:
@@ -115,7 +102,7 @@ def open_baseline(name: str, world: World, object_gap_m: float, what: str) -> Ba
     """
     from glbench.errors import ParameterError
 
-    cls = baseline_class(name)
+    name = cls.spec.name
     start_gap = object_gap_m + 2.0 * START_CLEARANCE_M
     if not 0.0 < start_gap <= cls.spec.stroke_m:
         stroke_mm = cls.spec.stroke_m * 1e3
@@ -125,14 +112,17 @@ def open_baseline(name: str, world: World, object_gap_m: float, what: str) -> Ba
     return cls(world, SENSOR_MOUNT, start_gap)  # type: ignore[call-arg]
 
 
-def _baseline_bench(name: str, gap_m: float, speed_m_s: float, fidelity: str, seed: int) -> SqueezeBench:
+def baseline_squeeze_bench(
+    cls: type[BaselineGripper], gap_m: float, speed_m_s: float, fidelity: str, seed: int
+) -> SqueezeBench:
+    """Baseline ``cls`` on a sensor block ``gap_m`` thick between its pads."""
     from glbench.sim.baseline import BaselineRig
     from glbench.sim.fixtures import SensorBlock
     from glbench.sim.instruments import ForceSensor, quantise
     from glbench.sim.settings import settings_for
 
     world = World(settings_for(fidelity), seed=seed, table=False)
-    gripper = open_baseline(name, world, gap_m, "sensor")
+    gripper = open_baseline(cls, world, gap_m, "sensor")
     block = SensorBlock(world, SENSOR_MOUNT, gripper.pad_centre_hand(gap_m), gripper.closing_axis_hand, gap_m)
     rig = BaselineRig(world, gripper, seed=seed, obj=block.body, actors=[block])
     speed_rpm = gripper.motor_rpm_for_gap_rate(speed_m_s, gap_m + 2.0 * START_CLEARANCE_M)
@@ -142,19 +132,6 @@ def _baseline_bench(name: str, gap_m: float, speed_m_s: float, fidelity: str, se
         return quantise(sum(pads) / len(pads), ForceSensor.RESOLUTION_N)
 
     return SqueezeBench(rig, GraspSetup(gap_m), force, speed_rpm)
-
-
-def enveloping_bench(theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> SqueezeBench:
-    """GL-Robot about to wrap the graded cylinder that switches at ``theta1_deg``, the
-    cylinder fixed on its mount (the multi-point set-up, Fig. 10-D); the sensor is the
-    cylinder's dynamometer (:class:`glbench.sim.instruments.CylinderDynamometer`: a
-    finger's phalanges summed, the mean of the two fingers, at 0.1 N).
-    """
-    from glbench.bench.pull import Holder, gl_cylinder_bench
-
-    pull = gl_cylinder_bench(f"cylinder_switch_{round(theta1_deg)}deg", speed_rpm, fidelity, seed)
-    Holder(pull.squeeze.rig.world, pull.obj)
-    return pull.squeeze
 
 
 @dataclass(frozen=True)
@@ -176,17 +153,15 @@ def run_squeeze(
     bench: SqueezeBench, estimator: Estimator, controller: Controller, settle_s: float, average_s: float
 ) -> SqueezeResult:
     """Run the control loop for ``settle_s`` [s]; average the last ``average_s``."""
-    rig = bench.rig
-    dt = rig.world.settings.timestep_s
-    n_total = max(1, round(settle_s / dt))
-    n_average = min(n_total, max(1, round(average_s / dt)))
-    reading = rig.read()
+    loop = ControlLoop(bench.rig, estimator, controller)
+    n_total = max(1, loop.steps(settle_s))
+    n_average = min(n_total, max(1, loop.steps(average_s)))
     sums = [0.0, 0.0, 0.0]
     for i in range(n_total):
-        estimate = estimator.update(reading)
-        reading = rig.tick(controller.step(reading, estimate))
+        reading = loop.tick()
         if i >= n_total - n_average:
+            assert loop.estimate is not None
             sums[0] += bench.sensor_force_n()
-            sums[1] += estimate.force_n
+            sums[1] += loop.estimate.force_n
             sums[2] += reading.current_a
     return SqueezeResult(*(s / n_average for s in sums))
