@@ -24,13 +24,13 @@ test: $(STAMP) lint
 	$(PY) -m pytest -n 2 -m "not slow"
 
 lint: $(STAMP)
-	$(PY) -m ruff check glbench tests benchmarks
-	$(PY) -m ruff format --check glbench tests benchmarks
+	$(PY) -m ruff check glbench tests benchmarks examples
+	$(PY) -m ruff format --check glbench tests benchmarks examples
 	$(PY) -m mypy
 
 format: $(STAMP)
-	$(PY) -m ruff format glbench tests benchmarks
-	$(PY) -m ruff check --fix glbench tests benchmarks
+	$(PY) -m ruff format glbench tests benchmarks examples
+	$(PY) -m ruff check --fix glbench tests benchmarks examples
 
 ## Slow studies (minutes), reported in the CHANGELOG and the issues.
 study: $(STAMP)

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from glbench import __version__
-from glbench.errors import GLBenchError
+from glbench.errors import GLBenchError, ParameterError
 
 __all__ = ["main"]
 
@@ -229,7 +229,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         from glbench.bench.spec import parse_entries
 
         suite = dataclasses.replace(suite, entries=parse_entries("--entries", args.entries.split(","), "entry"))
-    trials = expand(suite, args.seed)
+    trials = expand(suite, args.seed, args.fidelity)
     print(
         f"{suite.name}: {len(suite.tasks)} task(s) × {len(suite.entry_names)} entries, {len(trials)} trials, "
         f"seed {args.seed}, {args.fidelity} fidelity"
@@ -395,6 +395,36 @@ def _cmd_sensing_evaluate(args: argparse.Namespace) -> int:
     model = load_model(Path(args.model) if args.model else DEFAULT_MODEL_PATH)
     data = load_dataset(Path(args.dataset))
     print(json.dumps(evaluate_switches(model.lstm, data, model.compensation), indent=2))
+    return 0
+
+
+def _cmd_describe(args: argparse.Namespace) -> int:
+    from glbench.bench.kinds import KINDS
+    from glbench.bench.kinds.base import describe_params
+    from glbench.bench.spec import load_task
+
+    values = None
+    if args.name in KINDS:
+        kind = KINDS[args.name]
+        print(f"kind {kind.name}")
+    else:
+        try:
+            task = load_task(args.name)
+        except GLBenchError:
+            raise ParameterError(
+                "name", f"{args.name!r} is neither a task kind (`glbench list kinds`) nor a task (`glbench list tasks`)"
+            ) from None
+        kind, values = KINDS[task.kind], task.params
+        print(f"task {task.name} v{task.version}, kind {kind.name}, {task.repeats} repeat(s): {task.description}")
+    doc = (kind.__doc__ or "").strip().split("\n\n")[0]
+    print(" ".join(line.strip() for line in doc.splitlines()))
+    print()
+    declared = getattr(kind, "PARAMS", None)
+    if declared is None:
+        print("(this kind declares no PARAMS)")
+        return 0
+    for line in describe_params(declared, values):
+        print(line)
     return 0
 
 
@@ -574,6 +604,10 @@ def _build_parser() -> argparse.ArgumentParser:
     ev.add_argument("dataset", help="a dataset (.npz from `glbench sensing dataset`)")
     ev.add_argument("--model", default=None, help="the model file (default: the shipped one)")
     ev.set_defaults(func=_cmd_sensing_evaluate)
+    desc = sub.add_parser("describe", help="a task kind's parameters (unit, range, default), or a task's values")
+    desc.add_argument("name", metavar="TASK|KIND", help="a task kind (`glbench list kinds`) or a task, by name or path")
+    _add_plugin_option(desc)
+    desc.set_defaults(func=_cmd_describe)
     lst = sub.add_parser(
         "list", help="list tasks, suites, task kinds, objects, grippers, estimators, controllers, arms or entries"
     )

@@ -15,6 +15,7 @@ import numpy as np
 
 from glbench.driver import DriverCommand, MotorDriver
 from glbench.mechanism import DEFAULT_PARAMS
+from glbench.mechanism.params import GraspMode
 from glbench.robots.kinematics import ArmKinematics
 from glbench.sim.arm import ArmSim
 from glbench.sim.rig import GripperRig
@@ -31,7 +32,7 @@ class DemoResult:
 
     lifted_m: float
     object_stayed: bool
-    mode: str
+    mode: GraspMode
     phalanx_normal_n: dict[str, dict[str, float]]
     total_normal_n: float
     current_free_mean_a: float

@@ -18,6 +18,7 @@ from glbench.bench.report import VOLATILE_KEYS, ReportError, load_report
 from glbench.bench.runner import LOG_NAME, expand, run_suite
 from glbench.bench.spec import SuiteSpec, load_suite, load_task, parse_task, suite_names, task_names
 from glbench.cli import main
+from glbench.errors import TaskSpecError
 
 SQUEEZE = """name = "squeeze-test"
 version = 1
@@ -73,9 +74,13 @@ def test_seeds_come_from_identity_not_position():
     both = {t.trial_id: t.seed for t in expand(SuiteSpec("s", (a, b)), 7)}
     alone = {t.trial_id: t.seed for t in expand(SuiteSpec("s", (b,)), 7)}
     assert alone.items() <= both.items()
-    other_seed = {t.trial_id: t.seed for t in expand(SuiteSpec("s", (b,)), 8)}
-    assert other_seed.keys() == alone.keys() and other_seed != alone
     assert len(set(both)) == len(both)
+    # the identity holds the seed and the fidelity; the fidelity does not change the seeds
+    other_seed = {t.trial_id: t.seed for t in expand(SuiteSpec("s", (b,)), 8)}
+    assert not other_seed.keys() & alone.keys() and set(other_seed.values()) != set(alone.values())
+    linkage = expand(SuiteSpec("s", (b,)), 7, "linkage")
+    assert not {t.trial_id for t in linkage} & alone.keys()
+    assert sorted(t.seed for t in linkage) == sorted(alone.values())
     # an entry added to the suite changes no other entry's trials
     one = {t.trial_id: t.seed for t in expand(SuiteSpec("s", (a,), entries=GL), 7)}
     assert one.items() <= both.items()
@@ -276,3 +281,54 @@ def test_list_commands(capsys):
 def test_parse_task_names_the_spec_in_errors():
     with pytest.raises(Exception, match=r"t\.toml: version: missing"):
         parse_task({"name": "x", "kind": "squeeze"}, "t.toml")
+
+
+# --- declared parameters (glbench describe) -------------------------------------------------
+
+
+def test_every_kind_declares_its_parameters_once_with_units_and_descriptions():
+    from glbench.bench.kinds.base import REQUIRED, Param, check_params
+
+    for name in KINDS:
+        kind = KINDS[name]
+        declared = kind.PARAMS
+        assert declared and all(isinstance(p, Param) and p.description for p in declared), name
+        assert len({p.name for p in declared}) == len(declared), name
+        for p in declared:
+            assert p.unit in ("", "-", "N", "m", "s", "rpm", "m/s", "deg"), (name, p.name)
+            if p.type in ("number", "numbers", "integer"):
+                assert p.lo is not None and p.hi is not None and p.lo <= p.hi, (name, p.name)
+            if p.default is not REQUIRED and p.type not in ("names",):
+                try:
+                    p.check(name, p.default)  # every default lies in its own range
+                except Exception as exc:  # OPTIONAL is no value
+                    assert "optional" in repr(p.default), (name, p.name, exc)
+        # the declaration is what validates: an unknown key and an out-of-range value fail
+        with pytest.raises(TaskSpecError, match=r"params\.not_a_param: unknown parameter"):
+            check_params("t", {"not_a_param": 1}, declared)
+        p = next(p for p in declared if p.type == "number")
+        with pytest.raises(TaskSpecError, match=rf"params\.{p.name}: must be in \["):
+            p.check("t", 2.0 * p.hi + 1.0)
+
+
+def test_a_task_validates_to_its_declared_defaults():
+    from glbench.bench.kinds.base import OPTIONAL
+
+    t = load_task("pullout-quick")
+    declared = {p.name: p for p in KINDS["pullout"].PARAMS}
+    assert set(t.params) == set(declared)
+    assert t.params["cap_n"] == declared["cap_n"].default == 300.0  # not in the task file: the default
+    assert t.params["rate_m_s"] == 0.02  # in the task file
+    mode = {p.name: p for p in KINDS["mode-switch"].PARAMS}
+    assert mode["theta1_deg"].default is OPTIONAL
+
+
+def test_glbench_describe_prints_a_kind_and_a_task(capsys):
+    assert main(["describe", "ring"]) == 0
+    out = capsys.readouterr().out
+    assert "kind ring" in out and "band_rate" in out and "0.01–0.5" in out and "required" in out
+    assert main(["describe", "ring-quick"]) == 0
+    out = capsys.readouterr().out
+    assert "task ring-quick v" in out and "[75]" in out  # the task's value beside the default
+    assert main(["describe", "no-such-thing"]) == 2
+    assert "neither a task kind" in capsys.readouterr().err

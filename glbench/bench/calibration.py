@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from glbench.data import data_dir
 from glbench.driver.types import DriverCommand, DriverReading
 from glbench.errors import AssetError
 from glbench.sensing.base import Estimate
@@ -20,7 +21,7 @@ from glbench.sensing.linear import CurrentLinearCalibration
 
 __all__ = ["CALIBRATION_PATH", "calibrate", "calibrate_all", "load_calibration"]
 
-CALIBRATION_PATH = Path(__file__).resolve().parents[2] / "assets" / "calibration" / "current_linear.json"
+CALIBRATION_PATH = data_dir("assets") / "calibration" / "current_linear.json"
 SETTLE_S = 3.0
 """Each calibration squeeze lasts 3 s: GL-Robot's 1.5° approach at 60 rpm takes about 1 s, the stall 0.2 s."""
 AVERAGE_S = 0.3

@@ -12,9 +12,10 @@ contact above :data:`CONTACT_N` (ground truth: it lives here, in ``bench``; ``se
 reads only the arrays). Stored per sequence: the object, speed, seed, the θ1 the
 encoder was homed at, and the true critical θ1.
 
-Domain randomisation, drawn per sequence from its seed: the cylinder's friction
-(×0.8–1.2) and mass (×0.8–1.2), its placement along the fingers (±0.5 mm), the start
-(1.5°–3° of θ1 before the model's switch angle), the driver's noise seed, and how the
+Domain randomisation, drawn per sequence from its seed's ``domain`` stream
+(:mod:`glbench.seeds`; the driver's noise draws from the seed's own ``driver-noise``
+stream): the cylinder's friction (×0.8–1.2) and mass (×0.8–1.2), its placement along the
+fingers (±0.5 mm), the start (1.5°–3° of θ1 before the model's switch angle), and how the
 grasp is closed — at constant speed under the 3 A ceiling, or (half the sequences) by
 the force-feedback controller on the ``ms`` estimator to a set force drawn from
 :data:`SET_FORCE_N`: the closings the estimator will see in use, which slow down and
@@ -43,6 +44,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from glbench.errors import ParameterError
+from glbench.seeds import rng as random_stream
 from glbench.sensing.data import DATASET_FORMAT, Dataset, load_dataset
 
 __all__ = [
@@ -127,7 +129,7 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
     from glbench.trials.loop import ControlLoop
     from glbench.trials.pull import gl_block_bench, gl_cylinder_bench
 
-    rng = np.random.default_rng(spec.seed)
+    rng = random_stream(spec.seed, "domain")  # the driver's noise draws from its own stream
     start_before = float(rng.uniform(*START_BEFORE_DEG))
     friction = float(rng.uniform(*FRICTION_SCALE))
     if spec.object == BLOCK:

@@ -44,7 +44,11 @@ class ReportError(GLBenchError):
 
 
 def _git_commit() -> str | None:
-    root = Path(__file__).resolve().parents[2]
+    from glbench.data import CHECKOUT, in_checkout
+
+    if not in_checkout():
+        return None  # an installed wheel: no repository to ask
+    root = CHECKOUT
     try:
         out = subprocess.run(
             ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10, check=True

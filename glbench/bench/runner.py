@@ -58,14 +58,20 @@ def _canonical(obj: Any) -> str:
     return json.dumps(obj, sort_keys=True, separators=(",", ":"))
 
 
-def trial_seed(suite_seed: int, trial_id: str) -> int:
-    """The trial's seed: a hash of the suite seed and the trial's id (31 bits)."""
-    digest = hashlib.sha256(f"{suite_seed}:{trial_id}".encode()).digest()
+def trial_seed(suite_seed: int, identity: dict[str, Any]) -> int:
+    """The trial's seed: a hash of the suite seed and what the trial is (task, version,
+    entry, point, repeat; 31 bits). The fidelity is not in it: the two fidelities of a
+    trial draw the same noise, so that they compare like for like.
+    """
+    digest = hashlib.sha256(f"{suite_seed}:{_canonical(identity)}".encode()).digest()
     return int.from_bytes(digest[:4], "big") & 0x7FFFFFFF
 
 
-def expand(suite: SuiteSpec, seed: int) -> list[Trial]:
-    """The suite's trials (task × entry × point × repeat), in a stable order."""
+def expand(suite: SuiteSpec, seed: int, fidelity: str = "transmission") -> list[Trial]:
+    """The suite's trials (task × entry × point × repeat), in a stable order. A trial's
+    id hashes what it is, its seed and the fidelity: the same trial of another run (seed
+    or fidelity) has another id.
+    """
     trials = []
     for task in suite.tasks:
         for entry_name in suite.entry_names:
@@ -79,8 +85,10 @@ def expand(suite: SuiteSpec, seed: int) -> list[Trial]:
                         "point": point,
                         "repeat": repeat,
                     }
-                    tid = hashlib.sha256(_canonical(identity).encode()).hexdigest()[:16]
-                    trials.append(Trial(task, entry_name, point, repeat, tid, trial_seed(seed, tid)))
+                    trial_seed_ = trial_seed(seed, identity)
+                    run = {**identity, "seed": trial_seed_, "fidelity": fidelity}
+                    tid = hashlib.sha256(_canonical(run).encode()).hexdigest()[:16]
+                    trials.append(Trial(task, entry_name, point, repeat, tid, trial_seed_))
     return trials
 
 
@@ -88,6 +96,7 @@ def _run_one(args: tuple[Trial, str]) -> dict[str, Any]:
     """Run one trial in a worker; any exception becomes the trial's recorded error."""
     trial, fidelity = args
     start = time.perf_counter()
+    outcome: str  # a kind's Outcome, or "error"
     try:
         entry = parse_entry(trial.entry)
         result = KINDS[trial.task.kind].run(trial.task.params, trial.point, trial.seed, fidelity, entry)
@@ -202,7 +211,7 @@ def run_suite(
         from glbench.io import dumps_json, write_atomic
 
         write_atomic(run_path, dumps_json(run_info))
-    trials = expand(suite, seed)
+    trials = expand(suite, seed, fidelity)
     known = {t.trial_id for t in trials}
     log_path = out / LOG_NAME
     finished = {r["trial_id"]: r for r in _read_log(log_path) if r.get("trial_id") in known}

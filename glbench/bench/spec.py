@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from glbench.data import data_dir
 from glbench.errors import ParameterError, TaskSpecError
 
 __all__ = [
@@ -45,7 +46,7 @@ __all__ = [
     "task_names",
 ]
 
-TASKS_DIR = Path(__file__).resolve().parents[2] / "tasks"
+TASKS_DIR = data_dir("tasks")
 """The repository's task specs; suites live in its ``suites/`` folder."""
 
 MAX_REPEATS = 1000

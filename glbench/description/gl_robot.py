@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from glbench.data import data_dir
 from glbench.description.meshes import (
     MassProperties,
     bar,
@@ -61,7 +62,7 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-ASSET_DIR = Path(__file__).resolve().parents[2] / "assets" / "gl_robot"
+ASSET_DIR = data_dir("assets") / "gl_robot"
 URDF_NAME = "gl_robot.urdf"
 SERIAL_URDF_NAME = "gl_robot_serial.urdf"
 LOOPS_NAME = "gl_robot.loops.json"

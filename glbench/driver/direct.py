@@ -20,6 +20,7 @@ import numpy as np
 from glbench.driver.motor import CurrentNoise
 from glbench.driver.types import DriverCommand, DriverReading, rpm_to_rad_s
 from glbench.errors import ParameterError
+from glbench.seeds import rng as random_stream
 
 __all__ = ["DirectDriveDriver", "DirectDriveParams"]
 
@@ -115,7 +116,7 @@ class DirectDriveDriver:
         self.params = params
         self._sign = closing_sign
         self._q0 = joint_position
-        self._rng = np.random.default_rng(seed)
+        self._rng = random_stream(seed, "driver-noise")
         self._noise = noise
         self._command = DriverCommand(speed_rpm=0.0, current_limit_a=0.0)
         self._t = 0.0

@@ -26,6 +26,7 @@ import numpy as np
 from glbench.driver.types import DriverCommand, DriverReading, rpm_to_rad_s
 from glbench.errors import ParameterError
 from glbench.mechanism.params import GLRobotParams
+from glbench.seeds import rng as random_stream
 
 __all__ = ["DEFAULT_MOTOR", "CurrentNoise", "MotorDriver", "MotorParams"]
 
@@ -115,7 +116,7 @@ class MotorDriver:
     ) -> None:
         self.gripper = gripper
         self.motor = motor
-        self._rng = np.random.default_rng(seed)
+        self._rng = random_stream(seed, "driver-noise")
         self._noise = noise
         r, lead, rho = gripper.lead_screw_angles
         self._friction_per_n = r * (math.tan(lead + rho) - math.tan(lead))  # N·m per N of load

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from glbench.errors import KinematicsError, ParameterError
 from glbench.mechanism.kinematics import crank_angle, parallel_joints
-from glbench.mechanism.params import PHALANX_NAMES, GLRobotParams
+from glbench.mechanism.params import PHALANX_NAMES, GLRobotParams, GraspMode
 from glbench.mechanism.statics import (
     STOP_GRADIENTS,
     ConstrainedStatics,
@@ -208,7 +208,7 @@ class ClosingResult:
     """
 
     case: int
-    mode: str
+    mode: GraspMode
     switch_theta1_rad: float | None
     theta_rad: tuple[float, float, float]
     theta_a_rad: float

@@ -163,7 +163,7 @@ class DesignReport:
     cube_side_m: float
     cube_bottom_z_m: float
     cube_case: int
-    cube_mode: str
+    cube_mode: str  # a GraspMode, or "does-not-fit"
     cube_contacts: tuple[str, ...]
     cube_switch_theta1_deg: float
     cube_min_force_n: float
@@ -237,10 +237,12 @@ def design_report(params: GLRobotParams) -> DesignReport:
         arm = min(c.arm_m for c in coin_result.contacts if c.phalanx == 3)
         coin_margin = _parallel_stop_margin(params, coin_result.theta_rad[0], 20.0, arm)
     # cube
+    cube_mode = ""
     try:
         z, cube = _cube_closing(params, CUBE_SIDE_M)
     except KinematicsError:
-        z, cube = float("nan"), ClosingResult(0, "does-not-fit", None, (lo, 0.0, 0.0), float("nan"), ())
+        z, cube = float("nan"), ClosingResult(0, "none", None, (lo, 0.0, 0.0), float("nan"), ())
+        cube_mode = "does-not-fit"
     forces: list[float] = []
     stop_min = float("nan")
     if cube.contacts:
@@ -273,7 +275,7 @@ def design_report(params: GLRobotParams) -> DesignReport:
         cube_side_m=CUBE_SIDE_M,
         cube_bottom_z_m=z,
         cube_case=cube.case,
-        cube_mode=cube.mode,
+        cube_mode=cube_mode or cube.mode,
         cube_contacts=tuple(c.phalanx_name for c in cube.contacts),
         cube_switch_theta1_deg=math.degrees(cube.switch_theta1_rad or float("nan")),
         cube_min_force_n=min(forces) if forces else float("nan"),

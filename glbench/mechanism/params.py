@@ -18,13 +18,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
-from typing import Any
+from typing import Any, Literal
 
 from glbench.errors import ParameterError
 
-__all__ = ["DEFAULT_PARAMS", "GLRobotParams"]
+__all__ = ["DEFAULT_PARAMS", "GRASP_MODES", "GLRobotParams", "GraspMode"]
 
 _DEG = math.pi / 180.0
+
+GraspMode = Literal["none", "parallel", "enveloping"]
+"""A grasp's mode: no contact, parallel (the distal phalanges only) or enveloping (a
+proximal or intermediate contact: the mechanism has switched)."""
+GRASP_MODES: tuple[GraspMode, ...] = ("none", "parallel", "enveloping")
 
 PHALANX_NAMES = ("proximal", "intermediate", "distal")
 """The phalanges of a finger, base to tip; link, joint and contact names use them."""

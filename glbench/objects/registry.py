@@ -12,6 +12,7 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
+from glbench.data import data_dir
 from glbench.errors import AssetError
 from glbench.io import write_atomic
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
@@ -28,7 +29,7 @@ __all__ = [
     "stale_objects",
 ]
 
-OBJECTS_DIR = Path(__file__).resolve().parents[2] / "objects"
+OBJECTS_DIR = data_dir("objects")
 
 
 class ObjectSet:

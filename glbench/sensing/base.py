@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from glbench.driver.types import DriverReading
+from glbench.mechanism.params import GraspMode
 
 __all__ = ["Estimate", "Estimator", "GraspSetup", "LowPass"]
 
@@ -44,7 +45,7 @@ class Estimate:
 
     t: float
     force_n: float
-    mode: str | None = None
+    mode: GraspMode | None = None
     theta1_rad: float | None = None
 
 

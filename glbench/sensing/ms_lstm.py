@@ -53,6 +53,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from glbench.data import data_dir
 from glbench.driver.motor import DEFAULT_MOTOR, MotorParams
 from glbench.driver.types import DriverReading
 from glbench.errors import GLBenchError, ParameterError
@@ -83,7 +84,7 @@ MODEL_KIND = "glbench-ms-lstm"
 MIN_ARM_FRACTION = 0.1
 """A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
 Eq. 34 singular, the paper's k1·k2·k3 ≠ 0)."""
-DEFAULT_MODEL_PATH = pathlib.Path(__file__).resolve().parents[2] / "assets" / "sensing" / "ms_lstm.pt"
+DEFAULT_MODEL_PATH = data_dir("assets") / "sensing" / "ms_lstm.pt"
 """The trained model shipped with glbench (``glbench sensing train`` writes it)."""
 
 

@@ -13,7 +13,7 @@ import numpy as np
 import pybullet as pb
 
 from glbench.description.gl_robot import FINGERS
-from glbench.mechanism.params import PHALANX_NAMES
+from glbench.mechanism.params import PHALANX_NAMES, GraspMode
 from glbench.sim.gl_robot import GLRobotBody, Pose
 
 __all__ = ["PhalanxContact", "TruthSample", "sample_truth"]
@@ -60,7 +60,7 @@ class TruthSample:
     object_pose: Pose | None
     nut_position_m: float
 
-    def mode(self, finger: str) -> str:
+    def mode(self, finger: str) -> GraspMode:
         """The grasp mode of ``finger``: none, parallel (distal only) or enveloping (a
         proximal or intermediate contact).
         """

@@ -67,14 +67,14 @@ class World:
 
     Args:
         settings: engine settings (see :mod:`glbench.sim.settings`).
-        seed: seed of the world's random generator (object placement, noise).
+        seed: the trial's seed (recorded with the world; each random consumer draws its own
+            stream of it: :mod:`glbench.seeds`).
         table: whether to add the table.
     """
 
     def __init__(self, settings: SimSettings, *, seed: int = 0, table: bool = True) -> None:
         self.settings = settings
         self.seed = int(seed)
-        self.rng = np.random.default_rng(self.seed)
         self.client = pb.connect(pb.DIRECT)
         self.t = 0.0
         self.steps = 0

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from pathlib import Path
 
 from glbench.errors import ParameterError
 from glbench.grippers.base import GripperSpec
@@ -19,7 +20,7 @@ from glbench.trials.pull import PullBench, baseline_block_bench, gl_block_bench,
 from glbench.trials.ring import RingBench, baseline_ring_bench, gl_robot_ring_bench
 from glbench.trials.squeeze import SqueezeBench, baseline_squeeze_bench, gl_robot_squeeze_bench
 
-__all__ = ["GL_ROBOT", "PARALLEL_JAW", "ROBOTIQ_2F85_LIKE", "BaselineOnBench", "GLRobotOnBench"]
+__all__ = ["GL_ROBOT", "PARALLEL_JAW", "ROBOTIQ_2F85_LIKE", "BaselineOnBench", "GLRobotOnBench", "slide_gripper"]
 
 
 def _pose(pose: Mapping[str, float], key: str, gripper: str) -> float:
@@ -142,6 +143,19 @@ class BaselineOnBench:
             ParameterError: always.
         """
         raise ParameterError("grasp", f"{self.spec.name} makes parallel grasps only")
+
+
+def slide_gripper(path: str | Path) -> BaselineOnBench:
+    """A parallel jaw from a URDF and a TOML spec (:mod:`glbench.sim.slide_gripper`),
+    ready to register (:func:`glbench.grippers.register_gripper`).
+
+    Raises:
+        ParameterError: naming the spec's offending field.
+    """
+    from glbench.sim.slide_gripper import load_slide_gripper_config, slide_gripper_class
+
+    config = load_slide_gripper_config(path)
+    return BaselineOnBench(slide_gripper_class(config), config.ceiling_a, config.calibration_currents_a)
 
 
 GL_ROBOT = GLRobotOnBench()

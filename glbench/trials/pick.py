@@ -27,6 +27,7 @@ import math
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -36,13 +37,14 @@ from glbench.driver import DriverCommand, DriverReading, MotorDriver
 from glbench.errors import InvalidSimulation, KinematicsError, ParameterError
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.kinematics import parallel_joints, parallel_nut_position
+from glbench.mechanism.params import GraspMode
 from glbench.mechanism.validation import parallel_theta1_range
 from glbench.mechanism.workspace import parallel_gap
 from glbench.objects.grasp import closing_interval, resting_com_m
 from glbench.objects.registry import ObjectSet, object_set
 from glbench.objects.spec import GraspSpec
 from glbench.robots.kinematics import ArmKinematics, FramePose
-from glbench.sensing.base import Estimator, GraspSetup
+from glbench.sensing.base import Estimate, Estimator, GraspSetup
 from glbench.sensing.dip import DipWatch
 from glbench.sensing.model import theta1_for_gap
 from glbench.sensing.ms_lstm import MSLSTMEstimator
@@ -59,7 +61,9 @@ from glbench.trials.loop import ControlLoop
 __all__ = [
     "CONTROLLERS",
     "GraspPlan",
+    "PickOutcome",
     "PickResult",
+    "PickTick",
     "grip_force_n",
     "plan_grasp",
     "run_pick",
@@ -67,6 +71,17 @@ __all__ = [
 ]
 
 CONTROLLERS = ("current-limit", "force-feedback")
+PickOutcome = Literal[
+    "lifted",
+    "no_contact",
+    "slipped_in_lift",
+    "dropped_in_hold",
+    "dropped_in_shake",
+    "crushed",
+    "arm_overload",
+    "invalid_simulation",
+]
+"""How a pick ends: ``lifted`` or a named failure."""
 """How :func:`run_pick` closes: the planner's current limit, or GL-Robot's force feedback."""
 
 PRESHAPE_MARGIN_M = 0.012
@@ -230,6 +245,22 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
 
 
 @dataclass(frozen=True)
+class PickTick:
+    """One control tick of a pick, for an observer (:func:`run_pick`'s ``observe``).
+
+    Attributes:
+        reading: the driver's reading (time, current, encoder, velocity).
+        estimate: the force-feedback estimator's latest estimate (``None`` while nothing
+            estimates: the approach, a current-limit close).
+        truth: ground truth (per-phalanx contact forces, joint angles, object pose).
+    """
+
+    reading: DriverReading
+    estimate: Estimate | None
+    truth: TruthSample
+
+
+@dataclass(frozen=True)
 class PickResult:
     """What a pick-and-lift measured (ground truth).
 
@@ -264,11 +295,11 @@ class PickResult:
 
     name: str
     grasp: str
-    outcome: str
+    outcome: PickOutcome
     lifted_m: float
     peak_squeeze_n: float
     hold_squeeze_n: float
-    mode: str
+    mode: GraspMode
     plan: GraspPlan
     detail: str = ""
     shake_excursion_m: float = 0.0
@@ -421,6 +452,7 @@ def run_pick(
     shake_m: float = 0.0,
     shake_cycles: int = 2,
     controller: str | None = None,
+    observe: Callable[[PickTick], None] | None = None,
 ) -> PickResult:
     """Pick object ``name`` from the table with grasp ``grasp_name`` (default: its
     first), lift it ``lift_m``, hold it ``hold_s``, then (if ``shake_m`` > 0) shake it
@@ -440,6 +472,8 @@ def run_pick(
     (the least loading tilt, the nearest place to the origin;
     :attr:`PickResult.distance_m` says where it stood); an object the arm can carry from
     none is ``arm_overload``, with the joints named in ``detail``.
+
+    ``observe``, if given, is called after every control tick with a :class:`PickTick`.
 
     Raises:
         ParameterError: for an unknown grasp name or controller.
@@ -478,6 +512,8 @@ def run_pick(
         loop = ControlLoop(rig, command=DriverCommand(speed_rpm=0.0, current_limit_a=plan.current_limit_a))
         peak = _SqueezePeak(rig)
         loop.observers.append(peak.observe)
+        if observe is not None:
+            loop.observers.append(lambda reading: observe(PickTick(reading, loop.estimate, rig.truth())))
         loop.run(0.3)
         start_z = obj.com_m()[2]
         _follow(sim, kin.straight_line(above, tcp, step_m=0.005), loop.tick, 0.01, dt)
@@ -537,7 +573,7 @@ def run_pick(
         com_rise = obj.com_m()[2] - start_z
         rotation = _angle_between(grasped_q, obj.frame_pose()[1])
         if spec.fragile is not None and peak.peak_n > spec.fragile.crush_force_n:
-            outcome = "crushed"
+            outcome: PickOutcome = "crushed"
         elif not held_after_lift:
             outcome = "slipped_in_lift"
         elif not held_after_hold:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from glbench.control import Controller
+from glbench.mechanism.params import GraspMode
 from glbench.sensing.base import Estimator, GraspSetup
 from glbench.sim.baseline import BaselineGripper
 from glbench.sim.fixtures import Holder
@@ -105,7 +106,7 @@ class PullBench:
     radial_hand: tuple[float, float, float]
     axial_hand: tuple[float, float, float]
     normal_force_n: Callable[[], float]
-    mode: Callable[[], str]
+    mode: Callable[[], GraspMode]
 
 
 def _settings(fidelity: str) -> object:
@@ -247,7 +248,7 @@ def _gl_bench(world, robot, obj, gap, start, speed_rpm, seed, rig_class, reading
         truth = rig.truth()
         return 0.5 * truth.total_normal_n()
 
-    def mode() -> str:
+    def mode() -> GraspMode:
         return rig.truth().mode("r")
 
     bench = SqueezeBench(rig, GraspSetup(gap, start), normal, speed_rpm)
@@ -313,7 +314,7 @@ class PullResult:
 
     normal_force_n: float
     estimated_force_n: float
-    mode: str
+    mode: GraspMode
     payload_n: float
     slipped: bool
     touched: bool

@@ -13,25 +13,64 @@ truth). Outcomes: ``success`` or a named failure (``arm_overload``, ``no_contact
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, Literal, Protocol
 
 from glbench.bench.entries import Entry
 from glbench.errors import TaskSpecError
 
-__all__ = ["Kind", "TrialOutcome", "err", "force_out_of_range", "integer", "keys", "number", "numbers"]
+__all__ = [
+    "OPTIONAL",
+    "OUTCOMES",
+    "REQUIRED",
+    "Kind",
+    "Outcome",
+    "Param",
+    "ParamType",
+    "TrialOutcome",
+    "check_params",
+    "describe_params",
+    "err",
+    "force_out_of_range",
+    "integer",
+    "keys",
+    "number",
+    "numbers",
+]
+
+Outcome = Literal[
+    "success",
+    "no_contact",
+    "not_held",
+    "out_of_range",
+    "out_of_band",
+    "crushed",
+    "slipped_in_lift",
+    "dropped_in_hold",
+    "dropped_in_shake",
+    "arm_overload",
+    "invalid_simulation",
+]
+"""A trial's outcome: ``success`` or a named failure (the runner adds ``error`` for a
+trial that raised)."""
+OUTCOMES: tuple[Outcome, ...] = Outcome.__args__  # type: ignore[attr-defined]
+"""Every outcome, in the order above."""
 
 
 @dataclass(frozen=True)
 class TrialOutcome:
     """What one trial measured: its outcome and its figures (SI units, named with them)."""
 
-    outcome: str
+    outcome: Outcome
     figures: dict[str, float | str | None]
 
 
 class Kind(Protocol):
-    """A task kind."""
+    """A task kind. A kind states its parameters once, in ``PARAMS`` (a tuple of
+    :class:`Param`; :func:`check_params` validates a task's params against them and
+    ``glbench describe`` prints them).
+    """
 
     name: str
 
@@ -96,3 +135,137 @@ def force_out_of_range(entry: Entry, force_n: float) -> TrialOutcome | None:
     if lo <= force_n <= hi:
         return None
     return TrialOutcome("out_of_range", {"set_force_n": force_n, "detail": f"specified for {lo:g}-{hi:g} N"})
+
+
+ParamType = Literal["number", "numbers", "integer", "choice", "choices", "names"]
+
+
+class _Marker:
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def __repr__(self) -> str:
+        return self.name
+
+
+REQUIRED: Any = _Marker("required")
+"""A parameter's default: the task must give it."""
+OPTIONAL: Any = _Marker("optional")
+"""A parameter's default: absent unless given (the kind decides what its absence means)."""
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter of a kind.
+
+    Attributes:
+        name: its key in a task's ``[params]``.
+        type: ``number``, ``numbers`` (a non-empty list, or any list with ``empty_ok``),
+            ``integer``, ``choice`` (one of ``choices``), ``choices`` (a non-empty list of
+            them), ``names`` (a non-empty list of strings, checked by the kind).
+        unit: its unit (``N``, ``m``, ``s``, ``rpm``, ``m/s``, ``deg``, ``-``; ``""`` for a
+            name).
+        description: what it sets, in a phrase.
+        lo, hi: its range (numbers and integers).
+        default: its value when absent, or :data:`REQUIRED` / :data:`OPTIONAL`.
+        choices: the allowed values, or a callable giving them (a registry's names).
+        empty_ok: a ``numbers`` list may be empty.
+    """
+
+    name: str
+    type: ParamType
+    unit: str
+    description: str
+    lo: float | None = None
+    hi: float | None = None
+    default: Any = REQUIRED
+    choices: tuple[str, ...] | Callable[[], Sequence[str]] = ()
+    empty_ok: bool = False
+
+    def allowed(self) -> tuple[str, ...]:
+        """The allowed values of a ``choice`` or ``choices`` parameter."""
+        return tuple(self.choices() if callable(self.choices) else self.choices)
+
+    def check(self, task: str, value: Any) -> Any:
+        """``value`` checked and converted (floats, lists).
+
+        Raises:
+            TaskSpecError: naming ``params.<name>`` of ``task`` and the allowed range.
+        """
+        lo, hi = self.lo if self.lo is not None else -math.inf, self.hi if self.hi is not None else math.inf
+        if self.type == "number":
+            return number(task, self.name, value, lo, hi)
+        if self.type == "integer":
+            return integer(task, self.name, value, int(lo), int(hi))
+        if self.type == "numbers":
+            if self.empty_ok and value == []:
+                return []
+            return numbers(task, self.name, value, lo, hi)
+        allowed = self.allowed()
+        quoted = ", ".join(repr(a) for a in allowed)
+        if self.type == "choice":
+            if value not in allowed:
+                raise err(task, self.name, f"must be one of {quoted}, got {value!r}")
+            return value
+        if self.type == "choices":
+            if not isinstance(value, list) or not value or not set(value) <= set(allowed):
+                raise err(task, self.name, f"must be a non-empty list of {quoted}, got {value!r}")
+            return list(value)
+        if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+            raise err(task, self.name, f"must be a non-empty list of names, got {value!r}")
+        return list(value)
+
+    def range_text(self) -> str:
+        """The allowed values, as ``glbench describe`` prints them."""
+        if self.type in ("choice", "choices"):
+            text = " | ".join(self.allowed())
+            return f"list of {text}" if self.type == "choices" else text
+        if self.type == "names":
+            return "list of names"
+        span = f"{self.lo:g}–{self.hi:g}" if self.lo is not None and self.hi is not None else "any"
+        return f"list in {span}" if self.type == "numbers" else span
+
+
+def check_params(task: str, params: dict[str, Any], declared: Sequence[Param]) -> dict[str, Any]:
+    """``params`` checked against ``declared``: unknown keys rejected, required ones
+    present, each value in its range, defaults filled in (optional ones left out when
+    absent).
+
+    Raises:
+        TaskSpecError: naming the first offending ``params.<key>`` of ``task``.
+    """
+    keys(task, params, {p.name for p in declared})
+    for p in declared:
+        if p.default is REQUIRED and p.name not in params:
+            raise err(task, p.name, "missing")
+    out: dict[str, Any] = {}
+    for p in declared:
+        if p.name in params:
+            out[p.name] = p.check(task, params[p.name])
+        elif p.default is not OPTIONAL:
+            out[p.name] = p.check(task, p.default)
+    return out
+
+
+def describe_params(declared: Sequence[Param], values: dict[str, Any] | None = None) -> list[str]:
+    """The parameters as a table's lines (name, unit, allowed values, default, what it
+    sets); with ``values``, a task's value of each too.
+    """
+    header = ["parameter", "unit", "allowed", "default"] + (["task"] if values is not None else []) + ["what"]
+    rows = [header]
+    for p in declared:
+        default = "required" if p.default is REQUIRED else "—" if p.default is OPTIONAL else _text(p.default)
+        row = [p.name, p.unit or "—", p.range_text(), default]
+        if values is not None:
+            row.append(_text(values[p.name]) if p.name in values else "—")
+        rows.append([*row, p.description])
+    widths = [max(len(r[i]) for r in rows) for i in range(len(header) - 1)]
+    return ["  ".join(c.ljust(w) for c, w in zip(r[:-1], widths, strict=True)) + "  " + r[-1] for r in rows]
+
+
+def _text(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_text(v) for v in value) + "]"
+    return str(value)

@@ -5,8 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 from glbench.bench.entries import Entry
-from glbench.bench.kinds.base import TrialOutcome, err, keys, number, numbers
-from glbench.bench.kinds.pullout import PULL_KEYS, pull_bench, pull_common
+from glbench.bench.kinds.base import Param, TrialOutcome, check_params
+from glbench.bench.kinds.pullout import PULL_PARAMS, pull_bench
 
 __all__ = ["MaxForce"]
 
@@ -22,29 +22,23 @@ class MaxForce:
     entry (:func:`glbench.bench.entries.reference_entry`; no estimator plays a part at
     full current).
 
-    Parameters: ``direction`` (list of normal/radial/axial), ``theta1_deg`` (list,
-    30–89°), ``baseline_gap_m`` (list, default [0.05]), ``cap_n`` (10–3000 N, default
-    1500), ``speed_rpm``, ``baseline_speed_m_s``, ``grasp_s``, ``rate_m_s`` (as pullout).
+    Parameters: :attr:`PARAMS` (``glbench describe max-force``).
     """
 
     name = "max-force"
 
+    PARAMS: tuple[Param, ...] = (
+        Param("direction", "choices", "", "the directions measured", choices=("normal", "radial", "axial")),
+        Param("theta1_deg", "numbers", "deg", "GL-Robot's poses", 30.0, 89.0),
+        Param("baseline_gap_m", "numbers", "m", "a baseline's sensor or block widths", 0.01, 0.08, [0.05]),
+        Param("cap_n", "number", "N", "where a radial or axial pull stops", 10.0, 3000.0, 1500.0),
+        *PULL_PARAMS,
+    )  # fmt: skip
+    """The parameters, declared once."""
+
     def validate(self, task: str, params: dict[str, Any]) -> dict[str, Any]:
         """See :meth:`Kind.validate`."""
-        keys(task, params, {"direction", "theta1_deg", "baseline_gap_m", "cap_n"} | PULL_KEYS)
-        for key in ("direction", "theta1_deg"):
-            if key not in params:
-                raise err(task, key, "missing")
-        directions = params["direction"]
-        if not isinstance(directions, list) or not directions or not set(directions) <= {"normal", "radial", "axial"}:
-            raise err(task, "direction", f"must be a non-empty list of 'normal', 'radial', 'axial', got {directions!r}")
-        return {
-            "direction": list(directions),
-            "theta1_deg": numbers(task, "theta1_deg", params["theta1_deg"], 30.0, 89.0),
-            "baseline_gap_m": numbers(task, "baseline_gap_m", params.get("baseline_gap_m", [0.05]), 0.01, 0.08),
-            "cap_n": number(task, "cap_n", params.get("cap_n", 1500.0), 10.0, 3000.0),
-            **pull_common(task, params),
-        }
+        return check_params(task, params, self.PARAMS)
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
         """Per pose and direction, for the gripper's reference entry."""

@@ -6,7 +6,7 @@ import math
 from typing import Any
 
 from glbench.bench.entries import Entry
-from glbench.bench.kinds.base import TrialOutcome, err, keys, number, numbers
+from glbench.bench.kinds.base import OPTIONAL, Param, TrialOutcome, check_params, err
 
 __all__ = ["ModeSwitch"]
 
@@ -21,27 +21,32 @@ class ModeSwitch:
     (θ1 when it first says ``enveloping``) and its error. GL-Robot only, on its reference
     entry and on every entry whose estimator reports a mode switch.
 
-    Parameters: ``family`` (``family``: 30°–60° in 2° steps, or ``held_out``: the odd
-    angles), ``theta1_deg`` (list of that family's angles, default all), ``speed_rpm``
-    (list, 10–600, default [60]), ``set_force_n`` (5–300, default 100: the controller's
-    target once the switch is past), ``run_s`` (0.5–10 s, default 3).
+    Parameters: :attr:`PARAMS` (``glbench describe mode-switch``).
     """
 
     name = "mode-switch"
     CONTACT_N = 0.5
     """A proximal contact counts from 0.5 N (above the solver's contact noise at first touch)."""
 
+    PARAMS: tuple[Param, ...] = (
+        Param("family", "choice", "", "the graded cylinders: 30°–60° in 2° steps, or the odd angles held out",
+              default="family", choices=("family", "held_out")),
+        Param("theta1_deg", "numbers", "deg", "the cylinders by switch angle (default: all of the family)",
+              30.0, 60.0, OPTIONAL),
+        Param("speed_rpm", "numbers", "rpm", "the closing speeds", 10.0, 600.0, [60.0]),
+        Param("set_force_n", "number", "N", "the controller's set force once the switch is past", 5.0, 300.0, 100.0),
+        Param("run_s", "number", "s", "how long each closing runs", 0.5, 10.0, 3.0),
+    )  # fmt: skip
+    """The parameters, declared once."""
+
     def validate(self, task: str, params: dict[str, Any]) -> dict[str, Any]:
         """See :meth:`Kind.validate`."""
         from glbench.objects.family import FAMILY_DEG, HELD_OUT_DEG
 
-        keys(task, params, {"family", "theta1_deg", "speed_rpm", "set_force_n", "run_s"})
-        family = params.get("family", "family")
-        if family not in ("family", "held_out"):
-            raise err(task, "family", f"must be 'family' or 'held_out', got {family!r}")
+        checked = check_params(task, params, self.PARAMS)
+        family = checked["family"]
         allowed = FAMILY_DEG if family == "family" else HELD_OUT_DEG
-        angles = params.get("theta1_deg", [float(a) for a in allowed])
-        angles = numbers(task, "theta1_deg", angles, 30.0, 60.0)
+        angles = checked.get("theta1_deg", [float(a) for a in allowed])
         for a in angles:
             if a not in allowed:
                 raise err(
@@ -52,9 +57,7 @@ class ModeSwitch:
         return {
             "family": family,
             "theta1_deg": angles,
-            "speed_rpm": numbers(task, "speed_rpm", params.get("speed_rpm", [60.0]), 10.0, 600.0),
-            "set_force_n": number(task, "set_force_n", params.get("set_force_n", 100.0), 5.0, 300.0),
-            "run_s": number(task, "run_s", params.get("run_s", 3.0), 0.5, 10.0),
+            **{k: v for k, v in checked.items() if k not in ("family", "theta1_deg")},
         }
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:

@@ -5,9 +5,21 @@ from __future__ import annotations
 from typing import Any
 
 from glbench.bench.entries import Entry
-from glbench.bench.kinds.base import TrialOutcome, err, integer, keys, number
+from glbench.bench.kinds.base import OPTIONAL, Outcome, Param, TrialOutcome, check_params, err
 
 __all__ = ["PickLift"]
+
+
+def _arm_names() -> list[str]:
+    from glbench.robots.arms import ARMS
+
+    return ARMS.names()
+
+
+def _categories() -> tuple[str, ...]:
+    from glbench.objects.spec import CATEGORIES
+
+    return tuple(CATEGORIES)
 
 
 class PickLift:
@@ -15,50 +27,34 @@ class PickLift:
     ``lift_m``, hold it ``hold_s``, then a short shake (DESIGN §9). One point per object
     and canonical grasp.
 
-    Parameters: ``category`` (an object category) or ``objects`` (names); ``lift_m``
-    (0.02–0.30 m, default 0.15); ``hold_s`` (0–10 s, default 3); ``shake_m`` (0–0.1 m,
-    default 0.02: ± sideways; 0 for none) and ``shake_cycles`` (1–10, default 2); ``arm``
-    (``ur5`` or ``panda``, default ``ur5``).
+    Parameters: :attr:`PARAMS` (``glbench describe pick-lift``).
     """
 
     name = "pick-lift"
 
+    PARAMS: tuple[Param, ...] = (
+        Param("lift_m", "number", "m", "how high the arm lifts the object", 0.02, 0.30, 0.15),
+        Param("hold_s", "number", "s", "how long it holds it up", 0.0, 10.0, 3.0),
+        Param("shake_m", "number", "m", "the sideways shake's amplitude (0: none)", 0.0, 0.1, 0.02),
+        Param("shake_cycles", "integer", "-", "the shake's cycles", 1, 10, 2),
+        Param("arm", "choice", "", "the arm (`glbench list arms`)", default="ur5", choices=_arm_names),
+        Param("category", "choice", "", "the object category picked (or give objects)", default=OPTIONAL,
+              choices=_categories),
+        Param("objects", "names", "", "the objects picked, by name (or give category)", default=OPTIONAL),
+    )  # fmt: skip
+    """The parameters, declared once."""
+
     def validate(self, task: str, params: dict[str, Any]) -> dict[str, Any]:
         """See :meth:`Kind.validate`."""
         from glbench.objects import object_set
-        from glbench.objects.spec import CATEGORIES
 
-        keys(task, params, {"category", "objects", "lift_m", "hold_s", "shake_m", "shake_cycles", "arm"})
-        objs = object_set()
         if ("category" in params) == ("objects" in params):
             raise err(task, "objects", "give exactly one of 'category' and 'objects'")
-        if "category" in params:
-            if params["category"] not in CATEGORIES:
-                raise err(task, "category", f"must be one of {', '.join(CATEGORIES)}, got {params['category']!r}")
-            names = objs.names(params["category"])
-        else:
-            names = params["objects"]
-            if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
-                raise err(task, "objects", f"must be a non-empty list of object names, got {names!r}")
-            for n in names:
-                if n not in objs.names():
-                    raise err(task, "objects", f"unknown object {n!r} (see `glbench list objects`)")
-        from glbench.robots.arms import ARMS, DEFAULT_ARM
-
-        arm = params.get("arm", DEFAULT_ARM)
-        if arm not in ARMS:
-            raise err(task, "arm", f"must be one of {', '.join(ARMS)}, got {arm!r}")
-        out: dict[str, Any] = {
-            "lift_m": number(task, "lift_m", params.get("lift_m", 0.15), 0.02, 0.30),
-            "hold_s": number(task, "hold_s", params.get("hold_s", 3.0), 0.0, 10.0),
-            "shake_m": number(task, "shake_m", params.get("shake_m", 0.02), 0.0, 0.1),
-            "shake_cycles": integer(task, "shake_cycles", params.get("shake_cycles", 2), 1, 10),
-            "arm": arm,
-        }
-        if "category" in params:
-            out["category"] = params["category"]
-        else:
-            out["objects"] = list(names)
+        out = check_params(task, params, self.PARAMS)
+        known = object_set().names()
+        for n in out.get("objects", []):
+            if n not in known:
+                raise err(task, "objects", f"unknown object {n!r} (see `glbench list objects`)")
         return out
 
     CLOSES = (("model", "current-limit"), ("ms-lstm", "force-feedback"))
@@ -102,7 +98,7 @@ class PickLift:
             shake_cycles=params["shake_cycles"],
             controller=entry.controller,
         )
-        outcome = "success" if r.outcome == "lifted" else r.outcome
+        outcome: Outcome = "success" if r.outcome == "lifted" else r.outcome
         figures: dict[str, float | str | None] = {
             "lifted_m": r.lifted_m,
             "peak_squeeze_n": r.peak_squeeze_n,

@@ -5,7 +5,15 @@ from __future__ import annotations
 from typing import Any
 
 from glbench.bench.entries import Entry
-from glbench.bench.kinds.base import TrialOutcome, err, force_out_of_range, keys, number, numbers
+from glbench.bench.kinds.base import (
+    Outcome,
+    Param,
+    TrialOutcome,
+    check_params,
+    err,
+    force_out_of_range,
+    numbers,
+)
 
 __all__ = ["PULL_KEYS", "Pullout", "family_angles", "pull_bench", "pull_common", "pull_trial"]
 
@@ -31,7 +39,7 @@ def pull_trial(
     seed: int,
     set_force_n: float,
     cap_n: float,
-) -> tuple[str, dict[str, float | str | None]]:
+) -> tuple[Outcome, dict[str, float | str | None]]:
     """Grasp and pull at ``set_force_n`` with the entry's estimator and controller: the
     outcome (``success``, ``no_contact`` if the grasp never pressed on the object,
     ``not_held`` if it let go once the fixture did, ``invalid_simulation``) and the
@@ -74,20 +82,22 @@ def pull_trial(
     return "success", figures
 
 
-PULL_KEYS = {"speed_rpm", "enveloping_speed_rpm", "baseline_speed_m_s", "grasp_s", "rate_m_s"}
+PULL_PARAMS: tuple[Param, ...] = (
+    Param("speed_rpm", "number", "rpm", "GL-Robot's closing speed (a parallel grasp)", 10.0, 600.0, 60.0),
+    Param(
+        "enveloping_speed_rpm", "number", "rpm", "GL-Robot's closing speed onto a graded cylinder", 10.0, 1500.0, 300.0
+    ),
+    Param("baseline_speed_m_s", "number", "m/s", "a baseline's closing speed (the gap's rate)", 0.005, 0.15, 0.02),
+    Param("grasp_s", "number", "s", "how long the grasp closes and settles before the fixture lets go", 0.5, 10.0, 3.0),
+    Param("rate_m_s", "number", "m/s", "the dynamometer carriage's pull rate", 0.001, 0.05, 0.01),
+)
+"""The pull parameters the grasp-then-pull kinds share."""
+PULL_KEYS = {p.name for p in PULL_PARAMS}
 
 
 def pull_common(task: str, params: dict[str, Any]) -> dict[str, Any]:
-    """The pull parameters the grasp-then-pull kinds share (:data:`PULL_KEYS`), checked."""
-    return {
-        "speed_rpm": number(task, "speed_rpm", params.get("speed_rpm", 60.0), 10.0, 600.0),
-        "enveloping_speed_rpm": number(
-            task, "enveloping_speed_rpm", params.get("enveloping_speed_rpm", 300.0), 10.0, 1500.0
-        ),
-        "baseline_speed_m_s": number(task, "baseline_speed_m_s", params.get("baseline_speed_m_s", 0.02), 0.005, 0.15),
-        "grasp_s": number(task, "grasp_s", params.get("grasp_s", 3.0), 0.5, 10.0),
-        "rate_m_s": number(task, "rate_m_s", params.get("rate_m_s", 0.01), 0.001, 0.05),
-    }
+    """The pull parameters (:data:`PULL_PARAMS`) of ``params``, checked, defaults filled."""
+    return check_params(task, {k: v for k, v in params.items() if k in PULL_KEYS}, PULL_PARAMS)
 
 
 def family_angles(task: str, key: str, value: Any) -> list[float]:
@@ -119,40 +129,32 @@ class Pullout:
     no trials). An object the grasp does not hold once the fixture lets go is
     ``not_held``.
 
-    Parameters: ``grasp``, ``direction`` (list of radial/axial), ``theta1_deg`` (list),
-    ``set_force_n`` (list, 5–300 N), ``baseline_gap_m`` (list, 0.01–0.08 m, default
-    [0.05]), ``cap_n`` (10–1000 N, default 300: the paper stopped at 250 N to spare the
-    gripper), ``speed_rpm`` (default 60), ``enveloping_speed_rpm`` (default 300),
-    ``baseline_speed_m_s`` (default 0.02), ``grasp_s`` (0.5–10, default 3), ``rate_m_s``
-    (0.001–0.05, default 0.01).
+    Parameters: :attr:`PARAMS` (``glbench describe KIND``).
     """
 
     name = "pullout"
 
+    PARAMS: tuple[Param, ...] = (
+        Param("grasp", "choice", "", "the grasp mode pulled from", choices=("parallel", "enveloping")),
+        Param("direction", "choices", "", "the pull directions", choices=("radial", "axial")),
+        Param(
+            "theta1_deg", "numbers", "deg",
+            "GL-Robot's poses (enveloping: the graded cylinders' switch angles, 30–60)", 30.0, 89.0,
+        ),
+        Param("set_force_n", "numbers", "N", "the set forces", 5.0, 300.0),
+        Param("baseline_gap_m", "numbers", "m", "a baseline's block widths", 0.01, 0.08, [0.05]),
+        Param("cap_n", "number", "N", "where the pull stops (the paper stopped at 250 N to spare the gripper)",
+              10.0, 1000.0, 300.0),
+        *PULL_PARAMS,
+    )  # fmt: skip
+    """The parameters, declared once."""
+
     def validate(self, task: str, params: dict[str, Any]) -> dict[str, Any]:
         """See :meth:`Kind.validate`."""
-        keys(task, params, {"grasp", "direction", "theta1_deg", "set_force_n", "baseline_gap_m", "cap_n"} | PULL_KEYS)
-        for key in ("grasp", "direction", "theta1_deg", "set_force_n"):
-            if key not in params:
-                raise err(task, key, "missing")
-        if params["grasp"] not in ("parallel", "enveloping"):
-            raise err(task, "grasp", f"must be 'parallel' or 'enveloping', got {params['grasp']!r}")
-        directions = params["direction"]
-        if not isinstance(directions, list) or not directions or not set(directions) <= {"radial", "axial"}:
-            raise err(task, "direction", f"must be a non-empty list of 'radial' and 'axial', got {directions!r}")
-        if params["grasp"] == "enveloping":
-            angles = family_angles(task, "theta1_deg", params["theta1_deg"])
-        else:
-            angles = numbers(task, "theta1_deg", params["theta1_deg"], 30.0, 89.0)
-        return {
-            "grasp": params["grasp"],
-            "direction": list(directions),
-            "theta1_deg": angles,
-            "set_force_n": numbers(task, "set_force_n", params["set_force_n"], 5.0, 300.0),
-            "baseline_gap_m": numbers(task, "baseline_gap_m", params.get("baseline_gap_m", [0.05]), 0.01, 0.08),
-            "cap_n": number(task, "cap_n", params.get("cap_n", 300.0), 10.0, 1000.0),
-            **pull_common(task, params),
-        }
+        out = check_params(task, params, self.PARAMS)
+        if out["grasp"] == "enveloping":
+            out["theta1_deg"] = family_angles(task, "theta1_deg", params["theta1_deg"])
+        return out
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
         """Per pose (θ1, or gap as the gripper's spec poses it), set force and direction;

@@ -5,7 +5,13 @@ from __future__ import annotations
 from typing import Any
 
 from glbench.bench.entries import Entry
-from glbench.bench.kinds.base import TrialOutcome, err, force_out_of_range, keys, number, numbers
+from glbench.bench.kinds.base import (
+    Param,
+    TrialOutcome,
+    check_params,
+    err,
+    force_out_of_range,
+)
 
 __all__ = ["Ring"]
 
@@ -18,29 +24,24 @@ class Ring:
     standard range obtained by the dynamometer test"). A deflection outside it is the
     named failure ``out_of_band``.
 
-    Parameters: ``set_force_n`` (list, 5–100 N: the calibration's range), ``band_rate``
-    (0.01–0.5, default 0.05), ``speed_rpm`` (10–600, default 60), ``baseline_speed_m_s``
-    (0.005–0.15, default 0.02), ``settle_s`` (0.5–10 s, default 4), ``average_s``
-    (0.05–2 s, default 0.5).
+    Parameters: :attr:`PARAMS` (``glbench describe ring``).
     """
 
     name = "ring"
 
+    PARAMS: tuple[Param, ...] = (
+        Param("set_force_n", "numbers", "N", "the set forces (within the ring's calibration)", 5.0, 100.0),
+        Param("band_rate", "number", "-", "the band's half-width, a fraction of the set force", 0.01, 0.5, 0.05),
+        Param("speed_rpm", "number", "rpm", "GL-Robot's closing speed", 10.0, 600.0, 60.0),
+        Param("baseline_speed_m_s", "number", "m/s", "a baseline's closing speed (the gap's rate)", 0.005, 0.15, 0.02),
+        Param("settle_s", "number", "s", "how long each squeeze runs", 0.5, 10.0, 4.0),
+        Param("average_s", "number", "s", "the last stretch averaged (shorter than settle_s)", 0.05, 2.0, 0.5),
+    )  # fmt: skip
+    """The parameters, declared once."""
+
     def validate(self, task: str, params: dict[str, Any]) -> dict[str, Any]:
         """See :meth:`Kind.validate`."""
-        keys(task, params, {"set_force_n", "band_rate", "speed_rpm", "baseline_speed_m_s", "settle_s", "average_s"})
-        if "set_force_n" not in params:
-            raise err(task, "set_force_n", "missing")
-        out: dict[str, Any] = {
-            "set_force_n": numbers(task, "set_force_n", params["set_force_n"], 5.0, 100.0),
-            "band_rate": number(task, "band_rate", params.get("band_rate", 0.05), 0.01, 0.5),
-            "speed_rpm": number(task, "speed_rpm", params.get("speed_rpm", 60.0), 10.0, 600.0),
-            "baseline_speed_m_s": number(
-                task, "baseline_speed_m_s", params.get("baseline_speed_m_s", 0.02), 0.005, 0.15
-            ),
-            "settle_s": number(task, "settle_s", params.get("settle_s", 4.0), 0.5, 10.0),
-            "average_s": number(task, "average_s", params.get("average_s", 0.5), 0.05, 2.0),
-        }
+        out = check_params(task, params, self.PARAMS)
         if out["average_s"] >= out["settle_s"]:
             raise err(task, "average_s", f"must be shorter than settle_s ({out['settle_s']:g} s)")
         return out

@@ -5,8 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 from glbench.bench.entries import Entry
-from glbench.bench.kinds.base import TrialOutcome, err, keys, number, numbers
-from glbench.bench.kinds.pullout import PULL_KEYS, family_angles, pull_common, pull_trial
+from glbench.bench.kinds.base import Param, TrialOutcome, check_params
+from glbench.bench.kinds.pullout import PULL_PARAMS, family_angles, pull_trial
 
 __all__ = ["SizeRange"]
 
@@ -19,28 +19,28 @@ class SizeRange:
     gap they fill; a baseline between its pads, up to its stroke). Enveloping (GL-Robot):
     the graded cylinders switching at ``cylinders_deg``.
 
-    Parameters: ``sizes_m`` (list, 0.001–0.14 m), ``cylinders_deg`` (list of the family's
-    angles, may be empty), ``set_force_n`` (5–300, default 200: GL-Robot's enveloping
-    wrap needs it; a gripper rated lower grips at its ceiling), ``hold_n`` (1–100 N,
-    default 20), and the pull's ``speed_rpm``, ``enveloping_speed_rpm``,
-    ``baseline_speed_m_s``, ``grasp_s``, ``rate_m_s``.
+    Parameters: :attr:`PARAMS` (``glbench describe size-range``).
     """
 
     name = "size-range"
 
+    PARAMS: tuple[Param, ...] = (
+        Param("sizes_m", "numbers", "m", "the printed plates' thicknesses (parallel)", 0.001, 0.14),
+        Param("cylinders_deg", "numbers", "deg", "the graded cylinders enveloped, by switch angle (may be empty)",
+              30.0, 60.0, [], empty_ok=True),
+        Param("set_force_n", "number", "N", "the grip force (GL-Robot's wrap needs 200 N; a gripper rated lower "
+              "grips at its ceiling)", 5.0, 300.0, 200.0),
+        Param("hold_n", "number", "N", "the axial load an object must take to count as held", 1.0, 100.0, 20.0),
+        *PULL_PARAMS,
+    )  # fmt: skip
+    """The parameters, declared once."""
+
     def validate(self, task: str, params: dict[str, Any]) -> dict[str, Any]:
         """See :meth:`Kind.validate`."""
-        keys(task, params, {"sizes_m", "cylinders_deg", "set_force_n", "hold_n"} | PULL_KEYS)
-        if "sizes_m" not in params:
-            raise err(task, "sizes_m", "missing")
-        cylinders = params.get("cylinders_deg", [])
-        return {
-            "sizes_m": numbers(task, "sizes_m", params["sizes_m"], 0.001, 0.14),
-            "cylinders_deg": family_angles(task, "cylinders_deg", cylinders) if cylinders else [],
-            "set_force_n": number(task, "set_force_n", params.get("set_force_n", 200.0), 5.0, 300.0),
-            "hold_n": number(task, "hold_n", params.get("hold_n", 20.0), 1.0, 100.0),
-            **pull_common(task, params),
-        }
+        out = check_params(task, params, self.PARAMS)
+        if out["cylinders_deg"]:
+            out["cylinders_deg"] = family_angles(task, "cylinders_deg", params["cylinders_deg"])
+        return out
 
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
         """Every plate that fits the gripper's stroke; GL-Robot also every cylinder."""

@@ -5,7 +5,13 @@ from __future__ import annotations
 from typing import Any
 
 from glbench.bench.entries import Entry
-from glbench.bench.kinds.base import TrialOutcome, err, force_out_of_range, keys, number, numbers
+from glbench.bench.kinds.base import (
+    Param,
+    TrialOutcome,
+    check_params,
+    err,
+    force_out_of_range,
+)
 
 __all__ = ["Squeeze"]
 
@@ -26,60 +32,34 @@ class Squeeze:
     of the two fingers) — an ideal instrument: the paper's dynamometer on a cylinder is
     not modelled. Baselines cannot envelop: no trials.
 
-    Parameters: ``grasp`` (``parallel``, default, or ``enveloping``), ``theta1_deg``
-    (list, 30–89°; enveloping: the graded cylinders' angles), ``set_force_n`` (list, 5–300 N),
-    ``speed_rpm`` (10–600, default 60), ``baseline_gap_m`` (list, 0.01–0.08 m, default
-    [0.04, 0.07]), ``baseline_speed_m_s`` (0.005–0.15, default 0.02),
-    ``enveloping_speed_rpm`` (10–1500, default 300), ``settle_s`` (0.5–10 s, default 3),
-    ``average_s`` (0.05–2 s, default 0.5).
+    Parameters: :attr:`PARAMS` (``glbench describe squeeze``).
     """
 
     name = "squeeze"
 
+    PARAMS: tuple[Param, ...] = (
+        Param("grasp", "choice", "", "parallel (the force sensor) or enveloping (the multi-point set-up)",
+              default="parallel", choices=("parallel", "enveloping")),
+        Param("theta1_deg", "numbers", "deg",
+              "GL-Robot's poses (enveloping: the graded cylinders' switch angles, 30–60)", 30.0, 89.0),
+        Param("set_force_n", "numbers", "N", "the set forces", 5.0, 300.0),
+        Param("speed_rpm", "number", "rpm", "GL-Robot's closing speed", 10.0, 600.0, 60.0),
+        Param("baseline_gap_m", "numbers", "m", "a baseline's sensor block widths", 0.01, 0.08, [0.04, 0.07]),
+        Param("baseline_speed_m_s", "number", "m/s", "a baseline's closing speed (the gap's rate)", 0.005, 0.15, 0.02),
+        Param("enveloping_speed_rpm", "number", "rpm", "GL-Robot's closing speed onto a graded cylinder",
+              10.0, 1500.0, 300.0),
+        Param("settle_s", "number", "s", "how long each squeeze runs", 0.5, 10.0, 3.0),
+        Param("average_s", "number", "s", "the last stretch averaged (shorter than settle_s)", 0.05, 2.0, 0.5),
+    )  # fmt: skip
+    """The parameters, declared once."""
+
     def validate(self, task: str, params: dict[str, Any]) -> dict[str, Any]:
         """See :meth:`Kind.validate`."""
-        keys(
-            task,
-            params,
-            {
-                "grasp",
-                "theta1_deg",
-                "set_force_n",
-                "speed_rpm",
-                "baseline_gap_m",
-                "baseline_speed_m_s",
-                "enveloping_speed_rpm",
-                "settle_s",
-                "average_s",
-            },
-        )
-        for key in ("theta1_deg", "set_force_n"):
-            if key not in params:
-                raise err(task, key, "missing")
-        grasp = params.get("grasp", "parallel")
-        if grasp not in ("parallel", "enveloping"):
-            raise err(task, "grasp", f"must be 'parallel' or 'enveloping', got {grasp!r}")
-        if grasp == "enveloping":
+        out = check_params(task, params, self.PARAMS)
+        if out["grasp"] == "enveloping":
             from glbench.bench.kinds.pullout import family_angles
 
-            angles = family_angles(task, "theta1_deg", params["theta1_deg"])
-        else:
-            angles = numbers(task, "theta1_deg", params["theta1_deg"], 30.0, 89.0)
-        out: dict[str, Any] = {
-            "grasp": grasp,
-            "theta1_deg": angles,
-            "set_force_n": numbers(task, "set_force_n", params["set_force_n"], 5.0, 300.0),
-            "speed_rpm": number(task, "speed_rpm", params.get("speed_rpm", 60.0), 10.0, 600.0),
-            "baseline_gap_m": numbers(task, "baseline_gap_m", params.get("baseline_gap_m", [0.04, 0.07]), 0.01, 0.08),
-            "baseline_speed_m_s": number(
-                task, "baseline_speed_m_s", params.get("baseline_speed_m_s", 0.02), 0.005, 0.15
-            ),
-            "enveloping_speed_rpm": number(
-                task, "enveloping_speed_rpm", params.get("enveloping_speed_rpm", 300.0), 10.0, 1500.0
-            ),
-            "settle_s": number(task, "settle_s", params.get("settle_s", 3.0), 0.5, 10.0),
-            "average_s": number(task, "average_s", params.get("average_s", 0.5), 0.05, 2.0),
-        }
+            out["theta1_deg"] = family_angles(task, "theta1_deg", params["theta1_deg"])
         if out["average_s"] >= out["settle_s"]:
             raise err(task, "average_s", f"must be shorter than settle_s ({out['settle_s']:g} s)")
         return out
