@@ -58,12 +58,16 @@ def _canonical(obj: Any) -> str:
     return json.dumps(obj, sort_keys=True, separators=(",", ":"))
 
 
-def trial_seed(suite_seed: int, identity: dict[str, Any]) -> int:
-    """The trial's seed: a hash of the suite seed and what the trial is (task, version,
-    entry, point, repeat; 31 bits). The fidelity is not in it: the two fidelities of a
-    trial draw the same noise, so that they compare like for like.
+def _hash16(obj: Any) -> str:
+    return hashlib.sha256(_canonical(obj).encode()).hexdigest()[:16]
+
+
+def trial_seed(suite_seed: int, what_id: str) -> int:
+    """The trial's seed: a hash of the suite seed and the id of what the trial is (task,
+    version, entry, point, repeat; 31 bits). The fidelity is not in it: the two
+    fidelities of a trial draw the same noise, so that they compare like for like.
     """
-    digest = hashlib.sha256(f"{suite_seed}:{_canonical(identity)}".encode()).digest()
+    digest = hashlib.sha256(f"{suite_seed}:{what_id}".encode()).digest()
     return int.from_bytes(digest[:4], "big") & 0x7FFFFFFF
 
 
@@ -85,9 +89,8 @@ def expand(suite: SuiteSpec, seed: int, fidelity: str = "transmission") -> list[
                         "point": point,
                         "repeat": repeat,
                     }
-                    trial_seed_ = trial_seed(seed, identity)
-                    run = {**identity, "seed": trial_seed_, "fidelity": fidelity}
-                    tid = hashlib.sha256(_canonical(run).encode()).hexdigest()[:16]
+                    trial_seed_ = trial_seed(seed, _hash16(identity))
+                    tid = _hash16({**identity, "seed": trial_seed_, "fidelity": fidelity})
                     trials.append(Trial(task, entry_name, point, repeat, tid, trial_seed_))
     return trials
 
