@@ -30,7 +30,7 @@ from glbench.sim.gl_robot import (
 from glbench.sim.rig import Actor
 from glbench.sim.world import World
 
-__all__ = ["BaselineGripper", "BaselineRig", "BaselineSpec"]
+__all__ = ["BaselineGripper", "BaselineRig", "BaselineSpec", "SlideJaw"]
 
 
 @dataclass(frozen=True)
@@ -187,6 +187,33 @@ class BaselineGripper:
     def gap_m(self) -> float:
         """The simulated pad gap now [m] (ground truth)."""
         return self.gap_for_joint(self.joint_position())
+
+
+class SlideJaw(BaselineGripper):
+    """A baseline whose fingers slide (prismatic joints): the pads' inner faces lie
+    :attr:`pad_inner_offset_m` beyond the joint value, so the gap is 2·(q + offset), a
+    finger's force is its joint's effort, and the pads' midpoint stays at
+    :attr:`pad_centre_m` (hand frame) whatever the gap.
+    """
+
+    pad_inner_offset_m: float
+    pad_centre_m: tuple[float, float, float]
+
+    def joint_for_gap(self, gap_m: float) -> float:
+        """Finger travel [m] at pad gap ``gap_m``."""
+        return 0.5 * gap_m - self.pad_inner_offset_m
+
+    def gap_for_joint(self, q: float) -> float:
+        """Pad gap [m] at finger travel ``q``."""
+        return 2.0 * (q + self.pad_inner_offset_m)
+
+    def force_per_effort(self, q: float) -> float:
+        """A slide: the finger's force is the pad's."""
+        return 1.0
+
+    def pad_centre_hand(self, gap_m: float) -> np.ndarray:
+        """Midway between the pads (hand frame [m])."""
+        return np.array(self.pad_centre_m)
 
 
 class BaselineRig:

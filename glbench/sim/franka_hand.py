@@ -13,14 +13,13 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import numpy as np
 import pybullet as pb
 
 from glbench.driver.direct import DirectDriveParams
 from glbench.errors import AssetError
 from glbench.io import write_atomic
 from glbench.robots.arms import resolve_meshes, robot_data_dir
-from glbench.sim.baseline import BaselineGripper, BaselineSpec
+from glbench.sim.baseline import BaselineSpec, SlideJaw
 from glbench.sim.gl_robot import Pose
 from glbench.sim.world import World, name_maps
 
@@ -81,7 +80,7 @@ def franka_hand_urdf(cache_dir: Path | None = None) -> Path:
     return path
 
 
-class FrankaHand(BaselineGripper):
+class FrankaHand(SlideJaw):
     """The Franka Hand in a world.
 
     Args:
@@ -94,6 +93,9 @@ class FrankaHand(BaselineGripper):
     drive = DirectDriveParams(effort_per_a=_EFFORT_PER_A, gear_ratio=_GEAR, max_current_a=_MAX_CURRENT_A)
     closing_sign = -1.0
     closing_axis_hand = (0.0, 1.0, 0.0)
+    pad_inner_offset_m = _TIP_INNER_Y_M
+    pad_centre_m = (0.0, 0.0, _FINGER_ORIGIN_Z_M + _TIP_CENTRE_Z_M)
+    """Midpoint between the rubber tips' centres."""
 
     def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float) -> None:
         super().__init__(world)
@@ -112,19 +114,3 @@ class FrankaHand(BaselineGripper):
         self.pad_links = [links["panda_rightfinger"], links["panda_leftfinger"]]
         self._configure()
         self.set_gap(gap_m)
-
-    def joint_for_gap(self, gap_m: float) -> float:
-        """Finger travel [m] at pad gap ``gap_m``."""
-        return 0.5 * gap_m - _TIP_INNER_Y_M
-
-    def gap_for_joint(self, q: float) -> float:
-        """Pad gap [m] at finger travel ``q``."""
-        return 2.0 * (q + _TIP_INNER_Y_M)
-
-    def force_per_effort(self, q: float) -> float:
-        """A slide: the finger's force is the pad's."""
-        return 1.0
-
-    def pad_centre_hand(self, gap_m: float) -> np.ndarray:
-        """Midpoint between the rubber tips' centres (hand frame [m])."""
-        return np.array([0.0, 0.0, _FINGER_ORIGIN_Z_M + _TIP_CENTRE_Z_M])

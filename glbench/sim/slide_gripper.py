@@ -48,7 +48,7 @@ import pybullet as pb
 
 from glbench.driver.direct import DirectDriveParams
 from glbench.errors import ParameterError
-from glbench.sim.baseline import BaselineGripper, BaselineSpec
+from glbench.sim.baseline import BaselineSpec, SlideJaw
 from glbench.sim.gl_robot import Pose
 from glbench.sim.world import World, name_maps
 
@@ -151,7 +151,7 @@ def load_slide_gripper_config(path: str | Path) -> SlideGripperConfig:
     )
 
 
-class SlideGripper(BaselineGripper):
+class SlideGripper(SlideJaw):
     """A slide gripper in a world; :func:`slide_gripper_class` makes one of a TOML spec.
 
     Args:
@@ -191,22 +191,6 @@ class SlideGripper(BaselineGripper):
         self._configure()
         self.set_gap(gap_m)
 
-    def joint_for_gap(self, gap_m: float) -> float:
-        """Finger travel [m] at pad gap ``gap_m``."""
-        return 0.5 * gap_m - self.config.pad_inner_offset_m
-
-    def gap_for_joint(self, q: float) -> float:
-        """Pad gap [m] at finger travel ``q``."""
-        return 2.0 * (q + self.config.pad_inner_offset_m)
-
-    def force_per_effort(self, q: float) -> float:
-        """A slide: the finger's force is the pad's."""
-        return 1.0
-
-    def pad_centre_hand(self, gap_m: float) -> np.ndarray:
-        """Midway between the pads (hand frame [m]); a slide's does not move with the gap."""
-        return np.array(self.config.pad_centre_m)
-
 
 def slide_gripper_class(config: SlideGripperConfig) -> type[SlideGripper]:
     """The :class:`SlideGripper` of ``config`` (a class: the benches build one per world)."""
@@ -218,5 +202,7 @@ def slide_gripper_class(config: SlideGripperConfig) -> type[SlideGripper]:
             "spec": config.spec,
             "drive": config.drive,
             "closing_axis_hand": config.closing_axis_hand,
+            "pad_inner_offset_m": config.pad_inner_offset_m,
+            "pad_centre_m": config.pad_centre_m,
         },
     )
