@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from glbench.control import Controller
+from glbench.driver.types import DriverReading
 from glbench.mechanism.params import GraspMode
 from glbench.sensing.base import Estimator, GraspSetup
 from glbench.sim.baseline import BaselineGripper
@@ -341,15 +342,17 @@ def run_pull(
     loop = ControlLoop(rig, estimator, controller)
     holder = Holder(world, bench.obj)
     check_every = max(1, round(TOUCH_CHECK_S / loop.dt_s))
-    touched = False
+    touched, ticks = False, 0
 
-    def touch(i: int) -> bool:
-        nonlocal touched
-        if not touched and i % check_every == check_every - 1:
+    def touch(_: DriverReading) -> None:  # ground truth, for the outcome only
+        nonlocal touched, ticks
+        ticks += 1
+        if not touched and ticks % check_every == 0:
             touched = bench.normal_force_n() > 0.0
-        return False
 
-    loop.run(grasp_s, until=touch)
+    loop.observers.append(touch)
+    loop.run(grasp_s)
+    loop.observers.remove(touch)
     # the fixture lets go; the grasp alone must hold the object (it may reseat) for
     # RELEASE_S, and be at rest, before the pull
     holder.release()
