@@ -58,11 +58,12 @@ def test_the_plugin_package_is_found_through_its_entry_points(plugin_site, tmp_p
 
 
 def test_the_plugin_entries_run_on_the_squeeze_the_pullout_and_the_pick(plugin_site, tmp_path):
+    # the squeeze in a two-worker pool: each spawned worker finds the entry points itself
     env = {**os.environ, "PYTHONPATH": str(plugin_site)}
     entries = "box-jaw/proportional/force-feedback,box-jaw/oracle/force-feedback"
-    for task in ("squeeze-quick", "pullout-quick", "pick-lift-quick"):
+    for task, workers in (("squeeze-quick", "2"), ("pullout-quick", "1"), ("pick-lift-quick", "1")):
         _run(
-            [sys.executable, "-m", "glbench", "run", task, "--entries", entries, "--workers", "2", "--out", task],
+            [sys.executable, "-m", "glbench", "run", task, "--entries", entries, "--workers", workers, "--out", task],
             tmp_path, env,
         )  # fmt: skip
     squeeze = json.loads((tmp_path / "squeeze-quick" / "report.json").read_text())
