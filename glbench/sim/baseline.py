@@ -26,9 +26,10 @@ from glbench.sim.gl_robot import (
     PAD_CONTACT_STIFFNESS_N_PER_M,
     PAD_FRICTION,
     PAD_TORSION_RADIUS_M,
+    Pose,
 )
 from glbench.sim.rig import Actor
-from glbench.sim.world import World
+from glbench.sim.world import World, name_maps
 
 __all__ = ["BaselineGripper", "BaselineRig", "BaselineSpec", "SlideJaw"]
 
@@ -127,6 +128,22 @@ class BaselineGripper:
         return current_a * self.drive.effort_per_a * self.force_per_effort(self.joint_for_gap(gap_m))
 
     # --- the body -----------------------------------------------------------------------
+    def _load_hand(self, urdf: str, T_hand_to_world: Pose) -> tuple[dict[str, int], dict[str, int]]:
+        """Load ``urdf`` as :attr:`body`, fixed at ``T_hand_to_world`` with the file's
+        inertias; returns its (joint name → index, link name → index) maps.
+        """
+        c = self.world.client
+        pos, orn = T_hand_to_world
+        self.body = pb.loadURDF(
+            urdf,
+            basePosition=list(pos),
+            baseOrientation=list(orn),
+            useFixedBase=True,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE,
+            physicsClientId=c,
+        )
+        return name_maps(self.body, c)
+
     def set_gap(self, gap_m: float) -> None:
         """Put both fingers at ``gap_m`` (before stepping)."""
         q = self.joint_for_gap(gap_m)

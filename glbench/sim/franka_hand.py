@@ -13,15 +13,13 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import pybullet as pb
-
 from glbench.driver.direct import DirectDriveParams
 from glbench.errors import AssetError
 from glbench.io import write_atomic
 from glbench.robots.arms import resolve_meshes, robot_data_dir
 from glbench.sim.baseline import BaselineSpec, SlideJaw
 from glbench.sim.gl_robot import Pose
-from glbench.sim.world import World, name_maps
+from glbench.sim.world import World
 
 __all__ = ["FRANKA_HAND", "FrankaHand", "franka_hand_urdf"]
 
@@ -99,17 +97,7 @@ class FrankaHand(SlideJaw):
 
     def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float) -> None:
         super().__init__(world)
-        c = world.client
-        pos, orn = T_hand_to_world
-        self.body = pb.loadURDF(
-            str(franka_hand_urdf()),
-            basePosition=list(pos),
-            baseOrientation=list(orn),
-            useFixedBase=True,
-            flags=pb.URDF_USE_INERTIA_FROM_FILE,
-            physicsClientId=c,
-        )
-        joints, links = name_maps(self.body, c)
+        joints, links = self._load_hand(str(franka_hand_urdf()), T_hand_to_world)
         self.finger_joints = [joints["panda_finger_joint2"], joints["panda_finger_joint1"]]  # right (−y) first
         self.pad_links = [links["panda_rightfinger"], links["panda_leftfinger"]]
         self._configure()

@@ -50,7 +50,7 @@ from glbench.driver.direct import DirectDriveParams
 from glbench.errors import ParameterError
 from glbench.sim.baseline import BaselineSpec, SlideJaw
 from glbench.sim.gl_robot import Pose
-from glbench.sim.world import World, name_maps
+from glbench.sim.world import World
 
 __all__ = ["SlideGripper", "SlideGripperConfig", "load_slide_gripper_config", "slide_gripper_class"]
 
@@ -166,16 +166,7 @@ class SlideGripper(SlideJaw):
     def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float) -> None:
         super().__init__(world)
         c = world.client
-        pos, orn = T_hand_to_world
-        self.body = pb.loadURDF(
-            str(self.config.urdf),
-            basePosition=list(pos),
-            baseOrientation=list(orn),
-            useFixedBase=True,
-            flags=pb.URDF_USE_INERTIA_FROM_FILE,
-            physicsClientId=c,
-        )
-        joints, links = name_maps(self.body, c)
+        joints, links = self._load_hand(str(self.config.urdf), T_hand_to_world)
         for what, names, table in (
             ("fingers.joints", self.config.finger_joints, joints),
             ("fingers.pads", self.config.pad_links, links),
