@@ -155,7 +155,7 @@ def _nominal(theta1_deg: float) -> float:
 
 @pytest.mark.parametrize("fidelity", FIDELITIES)
 def test_the_quick_max_force_is_the_models(fidelity):
-    """``max-force-quick``'s pose, θ1 = 50°: within 5 % of the model's 581 N."""
+    """``max-force-quick``'s pose, θ1 = 50°: within 5 % of the model's ``force_nominal_n``."""
     assert _max_normal(fidelity, 50.0) == pytest.approx(_nominal(50.0), rel=0.05)
 
 

@@ -29,12 +29,12 @@ from numpy.typing import NDArray
 from glbench.errors import KinematicsError, ParameterError
 from glbench.mechanism.kinematics import crank_angle, parallel_joints
 from glbench.mechanism.params import PHALANX_NAMES, GLRobotParams, GraspMode
+from glbench.mechanism.scalar import crank_and_transmission
 from glbench.mechanism.statics import (
     STOP_GRADIENTS,
     ConstrainedStatics,
     Stop,
     constrained_contact_forces,
-    transmission_ic,
 )
 from glbench.mechanism.validation import parallel_theta1_range
 from glbench.mechanism.workspace import PadFaces, finger_to_hand, hand_to_finger, pad_faces
@@ -309,12 +309,12 @@ def case3_joints(params: GLRobotParams, theta1: float, tau_a: float) -> tuple[fl
     for _ in range(50):
 
         def g3(x: float, _t2: float = t2) -> float:
-            return float(transmission_ic(params, theta1, _t2, x)[2]) * tau_a - k * (x - params.theta3_free_rad)
+            return crank_and_transmission(params, theta1, _t2, x)[3] * tau_a - k * (x - params.theta3_free_rad)
 
         n3 = _bounded_root(g3, params.theta3_min_rad, params.theta3_max_rad)
 
         def g2(x: float, _t3: float = n3) -> float:
-            return float(transmission_ic(params, theta1, x, _t3)[1]) * tau_a - k * (x - params.theta2_free_rad)
+            return crank_and_transmission(params, theta1, x, _t3)[2] * tau_a - k * (x - params.theta2_free_rad)
 
         n2 = _bounded_root(g2, t2_stop, params.theta2_max_rad)
         done = abs(n2 - t2) < 1e-13 and abs(n3 - t3) < 1e-13

@@ -38,8 +38,8 @@ paper's force sensor presses (k3 = L3/2, Fig. 10-A), small enough for a point, l
 enough not to tunnel. Ball tips rather than rods across the pad: a rod lying on a pad is
 a line contact whose manifold points Bullet drops and adds back as the pad slides along
 it; each exchange jolted the grip, and under the drive's full current the self-locking
-screw ratcheted on the jolts (at ``linkage``, 10 A, θ1 = 60°: 810 N with rods, 472.5 N
-with balls, against the model's 479 N; measured)."""
+screw ratcheted on the jolts (a 10 A pinch at ``linkage`` read 1.7 times the model's
+force with rods and within 2 % of it with balls; the CHANGELOG gives the figures)."""
 
 
 def pad_point_hand(
