@@ -248,6 +248,25 @@ def test_a_suite_naming_a_bad_entry_is_refused(tmp_path):
         load_suite("s", tmp_path)
 
 
+def test_a_suite_task_may_name_the_only_entries_that_run_it(tmp_path):
+    suites = tmp_path / "suites"
+    suites.mkdir()
+    _task_file(tmp_path)
+    gl, jaw = "gl-robot/model/current-limit", "parallel-jaw/current-linear/current-limit"
+    (suites / "s.toml").write_text(
+        f'name = "s"\ntasks = [{{ task = "squeeze-test", entries = ["{jaw}"] }}]\nentries = ["{gl}", "{jaw}"]\n'
+    )
+    suite = load_suite("s", tmp_path)
+    assert suite.tasks[0].entries == (jaw,) and suite.tasks[0].to_dict()["entries"] == [jaw]
+    assert {t.entry for t in expand(suite, 0)} == {jaw}
+    # the same trial as an unrestricted run's: its seed and id do not depend on the restriction
+    whole = {t.trial_id for t in expand(SuiteSpec("s", (load_task("squeeze-test", tmp_path),), entries=(gl, jaw)), 0)}
+    assert {t.trial_id for t in expand(suite, 0)} <= whole
+    (suites / "s.toml").write_text('name = "s"\ntasks = [{ task = "squeeze-test", entries = ["gl-robot/x/y"] }]\n')
+    with pytest.raises(TaskSpecError, match=r"s: tasks\[0\].entries\[0\]: unknown estimator 'x'"):
+        load_suite("s", tmp_path)
+
+
 def test_an_unknown_task_exits_2(tmp_path, capsys):
     assert main(["run", "no-such-task", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
@@ -332,3 +351,12 @@ def test_glbench_describe_prints_a_kind_and_a_task(capsys):
     assert "task ring-quick v" in out and "[75]" in out  # the task's value beside the default
     assert main(["describe", "no-such-thing"]) == 2
     assert "neither a task kind" in capsys.readouterr().err
+
+
+def test_the_report_schema_knows_every_outcome():
+    from glbench.bench.kinds.base import OUTCOMES
+    from glbench.bench.report import SCHEMA_PATH
+
+    schema = json.loads(SCHEMA_PATH.read_text())
+    enum = schema["properties"]["trials"]["items"]["properties"]["outcome"]["enum"]
+    assert set(enum) == {*OUTCOMES, "error"}

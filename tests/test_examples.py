@@ -61,9 +61,15 @@ def test_the_plugin_entries_run_on_the_squeeze_the_pullout_and_the_pick(plugin_s
     # the squeeze in a two-worker pool: each spawned worker finds the entry points itself
     env = {**os.environ, "PYTHONPATH": str(plugin_site)}
     entries = "box-jaw/proportional/force-feedback,box-jaw/oracle/force-feedback"
-    for task, workers in (("squeeze-quick", "2"), ("pullout-quick", "1"), ("pick-lift-quick", "1")):
+    pick_task = tmp_path / "pick-cube.toml"
+    pick_task.write_text(
+        'name = "pick-cube"\nversion = 1\nkind = "pick-lift"\ndescription = "the plugin jaw on the UR5"\n'
+        '[params]\nobjects = ["rubiks_cube"]\nlift_m = 0.05\nhold_s = 0.5\nshake_m = 0.0\n'
+    )
+    for task, workers in (("squeeze-quick", "2"), ("pullout-quick", "1"), (str(pick_task), "1")):
         _run(
-            [sys.executable, "-m", "glbench", "run", task, "--entries", entries, "--workers", workers, "--out", task],
+            [sys.executable, "-m", "glbench", "run", task, "--entries", entries, "--workers", workers,
+             "--out", pathlib.Path(task).stem],
             tmp_path, env,
         )  # fmt: skip
     squeeze = json.loads((tmp_path / "squeeze-quick" / "report.json").read_text())
@@ -75,6 +81,12 @@ def test_the_plugin_entries_run_on_the_squeeze_the_pullout_and_the_pick(plugin_s
     pull = json.loads((tmp_path / "pullout-quick" / "report.json").read_text())
     assert {t["outcome"] for t in pull["trials"]} == {"success"}
     assert all(t["figures"]["payload_n"] > 10.0 for t in pull["trials"])
-    # the box jaw is not mounted on the arms (GripperSpec.on_arm): the pick gives it no trial
-    pick = json.loads((tmp_path / "pick-lift-quick" / "report.json").read_text())
-    assert pick["trials"] == []
+    # the box jaw goes on the UR5 like a built-in baseline: bolted to the flange, it lifts
+    # the cube on the oracle; its proportional estimator reads the closing's acceleration
+    # current as force and stops before the pads touch (it read 41.8 N for 50 N on the
+    # sensor above, and the cube needs 3 N)
+    pick = json.loads((tmp_path / "pick-cube" / "report.json").read_text())
+    by_entry = {t["entry"]: t for t in pick["trials"]}
+    assert by_entry["box-jaw/oracle/force-feedback"]["outcome"] == "success"
+    proportional = by_entry["box-jaw/proportional/force-feedback"]
+    assert proportional["outcome"] == "no_contact" and proportional["figures"]["peak_squeeze_n"] == 0.0

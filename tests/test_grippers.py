@@ -43,7 +43,7 @@ def test_the_registry_holds_the_built_in_grippers_with_their_specs():
     assert (gl.poses_by, gl.grasps, gl.on_arm) == ("theta1", ("parallel", "enveloping"), True)
     assert gl.speed({"speed_rpm": 60.0, "baseline_speed_m_s": 0.02}) == 60.0
     jaw = gripper_spec("parallel-jaw")
-    assert (jaw.poses_by, jaw.grasps, jaw.on_arm) == ("gap", ("parallel",), False)
+    assert (jaw.poses_by, jaw.grasps, jaw.on_arm) == ("gap", ("parallel",), True)
     assert jaw.speed({"speed_rpm": 60.0, "baseline_speed_m_s": 0.02}) == 0.02
 
 
@@ -98,7 +98,7 @@ _TASKS = {
     "size-range": ({"sizes_m": [0.03], "cylinders_deg": [40.0], "set_force_n": 50.0, "grasp_s": 1.5}, "success"),
     "max-force": ({"direction": ["normal"], "theta1_deg": [50.0], "baseline_gap_m": [0.05], "grasp_s": 1.5}, "success"),
     "mode-switch": ({"theta1_deg": [40.0], "speed_rpm": [60.0]}, None),
-    "pick-lift": ({"objects": ["coin"]}, None),
+    "pick-lift": ({"objects": ["rubiks_cube"], "lift_m": 0.05, "hold_s": 0.0, "shake_m": 0.0}, "success"),
 }  # fmt: skip
 
 
@@ -118,7 +118,7 @@ def test_a_registered_gripper_runs_through_every_kind(throwaway):
         outcome = kind.run(params, points[0], 0, "transmission", entry)
         assert outcome.outcome == expected, (task, outcome)
         ran.add(kind.name)
-    assert ran == set(KINDS) - {"mode-switch", "pick-lift"}
+    assert ran == set(KINDS) - {"mode-switch"}
     # force feedback on the sensor lands on the set force: the gripper is really simulated
     squeeze = KINDS["squeeze"]
     params = squeeze.validate("squeeze", _TASKS["squeeze"][0])

@@ -192,6 +192,8 @@ def _good() -> dict:
         (lambda d: d["parts"].__setitem__(0, {"kind": "saddle", "length_m": 0.06, "width_m": 0.04,
                                               "thickness_m": 0.001}), "parts[0].rise_m"),
         (lambda d: d["grasps"][0].update(tilt_deg=20.0, tilt_free_deg=30.0), "grasps[0].tilt_free_deg"),
+        (lambda d: d.update(tags=["weapon"]), "tags"),
+        (lambda d: d.update(tags=["tool", "tool"]), "tags"),
     ],
 )  # fmt: skip
 def test_bad_spec_names_the_object_and_the_field(change, field):

@@ -282,7 +282,11 @@ def make_estimator(entry: Entry, setup: GraspSetup, truth_force_n: Callable[[], 
     return ESTIMATORS.get(entry.estimator).build(EstimatorContext(entry.gripper, setup, truth_force_n))
 
 
-def make_controller(entry: Entry, estimator: Estimator, set_force_n: float, speed_rpm: float) -> Controller:
-    """The entry's controller for one grasp, under its gripper's current ceiling."""
-    ceiling = gripper_spec(entry.gripper).ceiling_a
+def make_controller(
+    entry: Entry, estimator: Estimator, set_force_n: float, speed_rpm: float, ceiling_a: float | None = None
+) -> Controller:
+    """The entry's controller for one grasp, under ``ceiling_a`` (default: its gripper's
+    current ceiling).
+    """
+    ceiling = gripper_spec(entry.gripper).ceiling_a if ceiling_a is None else ceiling_a
     return CONTROLLERS.get(entry.controller).build(estimator, set_force_n, speed_rpm, ceiling)

@@ -22,10 +22,13 @@ from glbench import __version__
 from glbench.errors import GLBenchError
 
 __all__ = [
+    "BREAKDOWNS",
     "CELL_STATES",
     "HEADLINES",
+    "Breakdown",
     "CellStatus",
     "LeaderboardError",
+    "breakdowns",
     "build_leaderboard",
     "headlines",
     "render_markdown",
@@ -248,6 +251,67 @@ HEADLINES: dict[str, tuple[Metric, ...]] = {
 """The headline metrics of each task kind."""
 
 
+@dataclass(frozen=True)
+class Breakdown:
+    """A table beside the leaderboard: a task's trials split into rows (an object, a group
+    of objects), one column per entry.
+
+    Attributes:
+        key: short name.
+        label: the table's title.
+        definition: what a row and a cell are, in a sentence.
+        rows: a trial → the rows it counts in (none, one or several).
+        cell: the trials of one row and entry → the cell's text.
+    """
+
+    key: str
+    label: str
+    definition: str
+    rows: Callable[[dict[str, Any]], list[str]]
+    cell: Callable[[list[dict[str, Any]]], str]
+
+
+def _lifted_of(trials: list[dict[str, Any]]) -> str:
+    return f"{sum(t['outcome'] == 'success' for t in trials)}/{len(trials)}"
+
+
+def _outcome(trials: list[dict[str, Any]]) -> str:
+    return ", ".join("lifted" if t["outcome"] == "success" else str(t["outcome"]) for t in trials)
+
+
+BREAKDOWNS: dict[str, tuple[Breakdown, ...]] = {
+    "pick-lift": (
+        Breakdown(
+            "groups",
+            "lifted per group",
+            "objects lifted of those tried, per group of the pick-and-lift comparison (an object may be in "
+            "several: `glbench.bench.kinds.pick_lift.GROUPS`); a grasp wider than a gripper opens counts as tried",
+            lambda t: [g for g in str(t["figures"].get("groups", "")).split(",") if g],
+            _lifted_of,
+        ),
+        Breakdown(
+            "objects",
+            "outcome per object",
+            "each object and canonical grasp's outcome (`lifted`, or how it failed), per entry",
+            lambda t: [f"{t['point']['object']} ({t['point']['grasp']})"],
+            _outcome,
+        ),
+    ),
+}
+"""The tables beside the leaderboard, by task kind."""
+
+
+def breakdowns(kind: str) -> tuple[Breakdown, ...]:
+    """The tables of task kind ``kind`` (a plugin kind's from its ``breakdowns``
+    attribute, none if it has none).
+    """
+    if kind in BREAKDOWNS:
+        return BREAKDOWNS[kind]
+    from glbench.bench.kinds import KINDS
+
+    return tuple(getattr(KINDS[kind], "breakdowns", ())) if kind in KINDS else ()
+
+
 def headlines(kind: str) -> tuple[Metric, ...]:
     """The leaderboard columns of task kind ``kind``: a built-in's from :data:`HEADLINES`,
     a plugin kind's from its ``headlines`` attribute (none if it has none, or the kind is
@@ -320,6 +384,30 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
                 status[key] = "invalid" if bad == len(ts) else "undefined"
         n = sum(len(trials.get((name, entry), [])) for name in specs)
         rows.append({"entry": entry, "trials": n, "values": values, "status": status, "invalid_trials": invalid})
+    tables = []
+    for name in sorted(specs):
+        for b in breakdowns(specs[name]["kind"]):
+            cells: dict[str, dict[str, list[dict[str, Any]]]] = {}
+            for entry in sorted(entries):
+                for t in trials.get((name, entry), []):
+                    for row in b.rows(t):
+                        cells.setdefault(row, {}).setdefault(entry, []).append(t)
+            if not cells:
+                continue
+            columns_b = sorted({e for by_entry in cells.values() for e in by_entry})
+            tables.append(
+                {
+                    "task": name,
+                    "key": b.key,
+                    "label": f"{name}: {b.label}",
+                    "definition": b.definition,
+                    "entries": columns_b,
+                    "rows": {
+                        row: {e: b.cell(ts) for e, ts in sorted(by_entry.items())}
+                        for row, by_entry in sorted(cells.items())
+                    },
+                }
+            )
     return {
         "schema": SCHEMA_ID,
         "glbench_version": __version__,
@@ -338,6 +426,7 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
         "kinds": {name: specs[name]["kind"] for name in sorted(specs)},
         "columns": columns,
         "rows": rows,
+        "tables": tables,
     }
 
 
@@ -384,6 +473,14 @@ def render_markdown(board: dict[str, Any]) -> str:
             defined.setdefault(metric.label, metric.definition)
     legend = [f"- `{mark}`: {meaning}" for mark, meaning in (v for k, v in CELL_STATES.items() if k != "value")]
     legend.append("- `†`: some of the task's trials ended as invalid simulations and are left out of the value.")
+    extra: list[str] = []
+    for table in board.get("tables", []):
+        heads = [f"`{e}`" for e in table["entries"]]
+        extra += [f"## {table['label']}", "", table["definition"] + ".", ""]
+        extra += ["| | " + " | ".join(heads) + " |", "|---|" + "|".join(["---"] * len(heads)) + "|"]
+        for row, by_entry in table["rows"].items():
+            extra.append(f"| {row} | " + " | ".join(by_entry.get(e, "—") for e in table["entries"]) + " |")
+        extra.append("")
     sources = ", ".join(f"{r['suite']} (seed {r['seed']}, {r['fidelity']})" for r in board["reports"])
     versions = ", ".join(f"{k} v{v}" for k, v in board["tasks"].items())
     return "\n".join(
@@ -405,6 +502,7 @@ def render_markdown(board: dict[str, Any]) -> str:
             "",
             *(f"- {label}: {text}." for label, text in defined.items()),
             "",
+            *extra,
         ]
     )
 

@@ -78,7 +78,7 @@ def expand(suite: SuiteSpec, seed: int, fidelity: str = "transmission") -> list[
     """
     trials = []
     for task in suite.tasks:
-        for entry_name in suite.entry_names:
+        for entry_name in task.runs_for(suite.entry_names):
             entry = parse_entry(entry_name)
             for point in KINDS[task.kind].points(task.params, entry):
                 for repeat in range(task.repeats):

@@ -14,12 +14,16 @@ its parameters and how many times each parameter point is repeated::
     set_force_n = [50.0, 100.0]
 
 Unknown keys are rejected at every level (the kind validates its own ``params``). A
-suite lists tasks by name, with an optional repeat count that overrides the task's, and
-optionally the entries that run them (default :data:`glbench.bench.entries.DEFAULT_ENTRIES`;
-each task runs for the entries its kind supports)::
+suite lists tasks by name, with an optional repeat count that overrides the task's and
+an optional list of the run's entries that alone run it, and optionally the entries that
+run them (default :data:`glbench.bench.entries.DEFAULT_ENTRIES`; each task runs for the
+entries its kind supports)::
 
     name = "quick"
-    tasks = [{ task = "squeeze-parallel", repeats = 1 }, { task = "pick-lift-ycb" }]
+    tasks = [
+      { task = "squeeze-parallel", repeats = 1 },
+      { task = "pick-lift-ycb", entries = ["gl-robot/model/current-limit"] },
+    ]
     entries = ["gl-robot/model/current-limit", "parallel-jaw/current-linear/current-limit"]
 """
 
@@ -64,6 +68,7 @@ class TaskSpec:
         params: the kind's parameters, validated and with defaults filled in.
         repeats: trials per parameter point.
         description: what the task reproduces.
+        entries: the only entries of the run that run it (a suite's choice; empty: all).
     """
 
     name: str
@@ -72,6 +77,11 @@ class TaskSpec:
     params: dict[str, Any]
     repeats: int = 1
     description: str = ""
+    entries: tuple[str, ...] = ()
+
+    def runs_for(self, entries: tuple[str, ...]) -> tuple[str, ...]:
+        """Which of the run's ``entries`` run this task."""
+        return tuple(e for e in entries if not self.entries or e in self.entries)
 
     def to_dict(self) -> dict[str, Any]:
         """The spec as plain data (for the report)."""
@@ -82,6 +92,7 @@ class TaskSpec:
             "params": self.params,
             "repeats": self.repeats,
             "description": self.description,
+            **({"entries": list(self.entries)} if self.entries else {}),
         }
 
 
@@ -199,10 +210,12 @@ def load_suite(name: str, tasks_dir: Path = TASKS_DIR) -> SuiteSpec:
     for i, entry in enumerate(entries):
         if not isinstance(entry, dict):
             raise TaskSpecError(name, f"tasks[{i}]", "must be a table {task = NAME, repeats = N}")
-        _check_keys(name, entry, {"task", "repeats"}, {"task"}, prefix=f"tasks[{i}].")
+        _check_keys(name, entry, {"task", "repeats", "entries"}, {"task"}, prefix=f"tasks[{i}].")
         task = load_task(str(entry["task"]), tasks_dir)
         if "repeats" in entry:
             task = dataclasses.replace(task, repeats=_repeats(name, entry["repeats"], f"tasks[{i}].repeats"))
+        if "entries" in entry:
+            task = dataclasses.replace(task, entries=parse_entries(name, entry["entries"], f"tasks[{i}].entries"))
         tasks.append(task)
     names = [t.name for t in tasks]
     if len(set(names)) != len(names):

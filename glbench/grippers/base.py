@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, Protocol
 
 if TYPE_CHECKING:
+    from glbench.trials.pick import PickHand
     from glbench.trials.pull import PullBench
     from glbench.trials.ring import RingBench
     from glbench.trials.squeeze import SqueezeBench
@@ -53,7 +54,7 @@ class GripperSpec:
             ``baseline_speed_m_s``).
         grasps: the grasp modes it makes: ``parallel``, and ``enveloping`` for a gripper
             that wraps an object (and switches mode as it does: ``mode-switch``).
-        on_arm: whether the pick-and-lift mounts it on the arms.
+        on_arm: whether the pick-and-lift mounts it on the arms (:meth:`Gripper.pick_hand`).
         cost_factor: its trials' wall time against GL-Robot's (the runner's scheduling
             only: the longest trials go first).
     """
@@ -112,5 +113,11 @@ class Gripper(Protocol):
     def cylinder_bench(self, theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> PullBench:
         """The graded cylinder that switches at ``theta1_deg``, to wrap (only for a
         gripper whose :attr:`GripperSpec.grasps` include ``enveloping``).
+        """
+        ...
+
+    def pick_hand(self) -> PickHand:
+        """The gripper on an arm, for the pick-and-lift (only for a gripper whose
+        :attr:`GripperSpec.on_arm` is set).
         """
         ...

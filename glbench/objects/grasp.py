@@ -62,6 +62,13 @@ def resting_com_m(built: BuiltObject, rest_pose: str) -> Array:
     return np.asarray(rot @ com + shift)
 
 
+def resting_top_m(built: BuiltObject, rest_pose: str) -> float:
+    """The height [m] of the object's highest point resting in ``rest_pose`` on the table."""
+    rot, shift = _resting(built, rest_pose)
+    tops = [(np.asarray(piece.vertices) @ rot.T + shift)[:, 2].max() for body in built.bodies for piece in body.pieces]
+    return float(max(tops))
+
+
 def closing_interval(
     built: BuiltObject, grasp: GraspSpec, reach_m: float, heights_m: tuple[float, ...] = (0.0,)
 ) -> tuple[float, float]:

@@ -26,6 +26,7 @@ from glbench.errors import GLBenchError
 __all__ = [
     "CATEGORIES",
     "PART_KINDS",
+    "TAGS",
     "SPEC_NAME",
     "CompliantSpec",
     "FragileSpec",
@@ -42,6 +43,9 @@ __all__ = [
 SPEC_NAME = "spec.toml"
 """The spec's file name inside each object's folder."""
 
+TAGS = ("tool",)
+"""What an object's ``tags`` may say: ``tool`` — a hand tool (the pick-and-lift's tools
+group)."""
 CATEGORIES = ("ycb", "paper", "fragile", "family", "held_out", "compliant")
 """ycb: YCB-style daily objects and tools; paper: the paper's test objects; fragile:
 items with a break criterion; family / held_out: the graded cylinders of the mode-switch
@@ -250,6 +254,7 @@ class ObjectSpec:
         compliant: the force–deflection law, if compliant.
         folder: the folder the spec was read from.
         notes: free text (what the shape simplifies).
+        tags: what it is beyond its category (:data:`TAGS`).
     """
 
     name: str
@@ -269,6 +274,7 @@ class ObjectSpec:
     mode_switch: ModeSwitchSpec | None = None
     folder: Path | None = field(default=None, compare=False)
     notes: str = ""
+    tags: tuple[str, ...] = ()
 
     def rest_pose(self, name: str) -> RestPose:
         """The resting pose called ``name``."""
@@ -482,6 +488,9 @@ def parse_spec(name: str, data: Mapping[str, Any], folder: Path | None = None) -
             m.number("theta1_deg", lo=20.0, hi=110.0) * _DEG, m.number("center_height_m", lo=0.0, open_lo=True, hi=0.3)
         )
     color = r.vector("color_rgba", 4, default=(0.7, 0.7, 0.7, 1.0))
+    tags = data.get("tags", [])
+    if not isinstance(tags, list) or any(t not in TAGS for t in tags) or len(set(tags)) != len(tags):
+        raise r.fail("tags", f"must be a list of distinct tags from {', '.join(TAGS)}, got {tags!r}")
     return ObjectSpec(
         name=name,
         category=category,
@@ -500,6 +509,7 @@ def parse_spec(name: str, data: Mapping[str, Any], folder: Path | None = None) -
         mode_switch=mode_switch,
         folder=folder,
         notes=str(data.get("notes", "")),
+        tags=tuple(tags),
     )
 
 

@@ -23,7 +23,16 @@ from glbench.errors import AssetError, ParameterError
 from glbench.io import write_atomic
 from glbench.plugins import Registry
 
-__all__ = ["ARMS", "ArmSpec", "arm_spec", "compose_urdf", "register_arm", "resolve_meshes", "robot_data_dir"]
+__all__ = [
+    "ARMS",
+    "ArmSpec",
+    "arm_spec",
+    "cached_urdf",
+    "compose_urdf",
+    "register_arm",
+    "resolve_meshes",
+    "robot_data_dir",
+]
 
 
 @dataclass(frozen=True)
@@ -136,8 +145,25 @@ def resolve_meshes(root: ET.Element, package_root: Path, local_root: Path) -> No
         mesh.set("filename", str(path))
 
 
-def compose_urdf(arm: str = DEFAULT_ARM, cache_dir: Path | None = None, *, fidelity: str = "linkage") -> Path:
-    """Write (or reuse) the URDF of ``arm`` with GL-Robot at its flange; returns its path.
+def cached_urdf(stem: str, root: ET.Element, sources: str, cache_dir: Path | None = None) -> Path:
+    """Write (or reuse) the URDF tree ``root`` as ``<stem>_<hash>.urdf`` in ``cache_dir``
+    (the temporary folder's ``glbench-urdf`` by default); the hash covers the text and
+    ``sources`` (the files it was made from), so a changed description is rebuilt.
+    """
+    text = ET.tostring(root, encoding="unicode")
+    digest = hashlib.sha256((text + sources).encode()).hexdigest()[:16]
+    path = (cache_dir or Path(tempfile.gettempdir()) / "glbench-urdf") / f"{stem}_{digest}.urdf"
+    if not path.is_file():
+        write_atomic(path, '<?xml version="1.0"?>\n' + text + "\n")
+    return path
+
+
+def compose_urdf(
+    arm: str = DEFAULT_ARM, cache_dir: Path | None = None, *, fidelity: str = "linkage", with_gl_robot: bool = True
+) -> Path:
+    """Write (or reuse) the URDF of ``arm`` with GL-Robot at its flange (or, without
+    ``with_gl_robot``, of the arm alone, for a hand the simulator fixes to the flange);
+    returns its path.
 
     ``fidelity`` picks GL-Robot's description: the full linkage or the serial chains of
     fidelity ``transmission``. The file name carries a hash of both inputs, so a changed
@@ -166,6 +192,9 @@ def compose_urdf(arm: str = DEFAULT_ARM, cache_dir: Path | None = None, *, fidel
     links = {e.get("name") for e in arm_root if e.tag == "link"}
     if spec.flange_link not in links:
         raise AssetError(f"{arm}: flange link {spec.flange_link!r} is not in {spec.urdf}")
+    if not with_gl_robot:
+        arm_root.set("name", f"{arm}_alone")
+        return cached_urdf(f"{arm}_alone", arm_root, str(arm_path), cache_dir)
     names = links | {e.get("name") for e in arm_root if e.tag == "joint"}
     for element in grip_root:
         if element.get("name") in names:
@@ -176,10 +205,4 @@ def compose_urdf(arm: str = DEFAULT_ARM, cache_dir: Path | None = None, *, fidel
     ET.SubElement(mount, "child", {"link": "gl_flange"})
     ET.SubElement(mount, "origin", {"xyz": "0 0 0", "rpy": "0 0 0"})
     arm_root.set("name", f"{arm}_gl_robot")
-    text = ET.tostring(arm_root, encoding="unicode")
-    digest = hashlib.sha256((text + str(arm_path) + str(gripper_path)).encode()).hexdigest()[:16]
-    folder = cache_dir or Path(tempfile.gettempdir()) / "glbench-urdf"
-    path = folder / f"{arm}_gl_robot_{fidelity}_{digest}.urdf"
-    if not path.is_file():
-        write_atomic(path, '<?xml version="1.0"?>\n' + text + "\n")
-    return path
+    return cached_urdf(f"{arm}_gl_robot_{fidelity}", arm_root, str(arm_path) + str(gripper_path), cache_dir)

@@ -4,9 +4,12 @@ Cartesian moves for approach and lift.
 
 The model is the composed arm + GL-Robot URDF with GL-Robot's joints locked at a chosen
 hand pose (``pin.buildReducedModel``), so its configuration is the arm's joints only, in
-the order of :attr:`ArmSpec.joints`. Rotations are 3×3 matrices; where a quaternion is
-needed, Pinocchio's ``Quaternion(w, x, y, z)`` constructor order differs from PyBullet's
-xyzw, so glbench passes matrices across that boundary.
+the order of :attr:`ArmSpec.joints`. Another hand (a baseline gripper, which PyBullet
+fixes to the flange as a body of its own) is a :class:`RigidTool` on the arm alone: its
+mass at its centre of mass and a ``tcp`` frame, both fixed to the flange. Rotations are
+3×3 matrices; where a quaternion is needed, Pinocchio's ``Quaternion(w, x, y, z)``
+constructor order differs from PyBullet's xyzw, so glbench passes matrices across that
+boundary.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.params import PHALANX_NAMES
 from glbench.robots.arms import DEFAULT_ARM, arm_spec, compose_urdf
 
-__all__ = ["ArmKinematics", "FramePose"]
+__all__ = ["ArmKinematics", "FramePose", "RigidTool"]
 
 Array = NDArray[np.float64]
 
@@ -38,14 +41,32 @@ class FramePose:
     position_m: Array
 
 
+@dataclass(frozen=True)
+class RigidTool:
+    """A hand carried rigidly at the arm's flange, as the arm's model sees it.
+
+    Attributes:
+        mass_kg: its mass [kg].
+        com_flange_m: its centre of mass in the flange frame [m].
+        T_tcp_to_flange: the tcp frame (z along the approach, x along the closing
+            direction) in the flange frame: rotation (3×3) and position [m].
+    """
+
+    mass_kg: float
+    com_flange_m: tuple[float, float, float]
+    T_tcp_to_flange: FramePose
+
+
 class ArmKinematics:
-    """Pinocchio model of ``arm`` carrying GL-Robot, hand joints locked.
+    """Pinocchio model of ``arm`` carrying GL-Robot, hand joints locked, or carrying a
+    rigid ``tool``.
 
     Args:
         arm: registry name (``ur5``, ``panda``).
         hand_theta: (θ1, θ2, θ3) GL-Robot is locked at (default: open, parallel).
         params: GL-Robot's parameters.
         fidelity: which GL-Robot description is composed (``linkage``, ``transmission``).
+        tool: another hand, on the arm alone (then GL-Robot's arguments are unused).
     """
 
     def __init__(
@@ -54,14 +75,18 @@ class ArmKinematics:
         hand_theta: tuple[float, float, float] | None = None,
         params: GLRobotParams = DEFAULT_PARAMS,
         fidelity: str = "linkage",
+        tool: RigidTool | None = None,
     ) -> None:
         self.spec = arm_spec(arm)
         self.fidelity = fidelity
-        self.urdf = compose_urdf(arm, fidelity=fidelity)
+        self.tool = tool
+        self.urdf = compose_urdf(arm, fidelity=fidelity, with_gl_robot=tool is None)
         full = pin.buildModelFromUrdf(str(self.urdf))
         lo = params.theta1_min_rad
         theta = hand_theta or (lo, params.alpha_parallel_rad - lo, 0.0)
-        if fidelity == "linkage":
+        if tool is not None:
+            self.hand_joint_values: dict[str, float] = {}
+        elif fidelity == "linkage":
             self.hand_joint_values = urdf_joint_positions(params, *theta)
         else:  # serial chains: the phalanx joints themselves
             self.hand_joint_values = {
@@ -72,6 +97,8 @@ class ArmKinematics:
             q_ref[full.joints[full.getJointId(name)].idx_q] = value
         lock = [full.getJointId(n) for n in full.names[1:] if n not in self.spec.joints]
         self.model = pin.buildReducedModel(full, lock, q_ref)
+        if tool is not None:
+            self._attach(tool)
         self.data = self.model.createData()
         if list(self.model.names[1:]) != list(self.spec.joints):
             raise KinematicsError(
@@ -81,6 +108,17 @@ class ArmKinematics:
         self.T_base_to_world = pin.SE3(np.eye(3), base)
         self.lower = np.array(self.model.lowerPositionLimit)
         self.upper = np.array(self.model.upperPositionLimit)
+
+    def _attach(self, tool: RigidTool) -> None:
+        """Append ``tool``'s mass to the flange's joint and add its ``tcp`` frame."""
+        flange_id = self.model.getFrameId(self.spec.flange_link)
+        flange = self.model.frames[flange_id]
+        T_flange_in_joint = flange.placement
+        inertia = pin.Inertia(tool.mass_kg, np.asarray(tool.com_flange_m, dtype=float), np.zeros((3, 3)))
+        self.model.appendBodyToJoint(flange.parentJoint, inertia, T_flange_in_joint)
+        tcp = pin.SE3(np.asarray(tool.T_tcp_to_flange.rotation), np.asarray(tool.T_tcp_to_flange.position_m))
+        frame = pin.Frame("tcp", flange.parentJoint, flange_id, T_flange_in_joint * tcp, pin.FrameType.OP_FRAME)
+        self.model.addFrame(frame)
 
     @property
     def nq(self) -> int:
@@ -136,12 +174,39 @@ class ArmKinematics:
         damping: float = 1e-6,
     ) -> Array:
         """Damped least squares on the frame error (Pinocchio's log of the SE3 error),
-        within the joint limits.
+        within the joint limits, from ``q0``; if that does not converge, from ``q0`` with
+        the last joint turned by a quarter or a half turn (a hand whose closing axis is
+        turned on the flange wants the wrist turned as far, and the clipped steps can
+        stall on a joint limit on the way).
 
         Raises:
-            KinematicsError: if the target is not reached within ``max_iter`` steps.
+            KinematicsError: if the target is not reached within ``max_iter`` steps from
+                any of those starts.
         """
-        q = self._check(q0).copy()
+        q0 = self._check(q0)
+        error: KinematicsError | None = None
+        for turn in (0.0, 0.5 * math.pi, -0.5 * math.pi, math.pi):
+            start = q0.copy()
+            start[-1] = float(np.clip(start[-1] + turn, self.lower[-1], self.upper[-1]))
+            try:
+                return self._ik_from(target, start, frame, position_only, tol, max_iter, damping)
+            except KinematicsError as e:
+                error = error or e
+        assert error is not None
+        raise error
+
+    def _ik_from(
+        self,
+        target: FramePose,
+        q0: Array,
+        frame: str,
+        position_only: bool,
+        tol: float,
+        max_iter: int,
+        damping: float,
+    ) -> Array:
+        """:meth:`ik` from one start."""
+        q = q0.copy()
         fid = self.model.getFrameId(frame)
         goal = self.T_base_to_world.inverse() * pin.SE3(np.asarray(target.rotation), np.asarray(target.position_m))
         err = np.inf

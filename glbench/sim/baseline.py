@@ -8,7 +8,9 @@ same set-point, so the pair acts as one motor with a differential: a free-slidin
 object between the pads centres itself and takes the same force from each.
 
 Frames: ``hand`` has its closing axis along :attr:`BaselineGripper.closing_axis_hand`,
-the fingers pointing along +z; ``T_hand_to_world`` places it.
+the fingers pointing along +z; ``T_hand_to_world`` places it. A hand built ``mounted``
+has a free base of its own mass, for an arm to carry (:meth:`glbench.sim.arm.ArmSim`
+fixes it to the flange); otherwise its base is fixed in the world.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as pb
 
+from glbench.description.gl_robot import FINGERS
 from glbench.driver.direct import DirectDriveDriver, DirectDriveParams
 from glbench.driver.types import DriverCommand, DriverReading, rad_s_to_rpm
 from glbench.sim.gl_robot import (
@@ -29,6 +32,7 @@ from glbench.sim.gl_robot import (
     Pose,
 )
 from glbench.sim.rig import Actor
+from glbench.sim.truth import NO_CONTACT, TruthSample, contact_on
 from glbench.sim.world import World, name_maps
 
 __all__ = ["BaselineGripper", "BaselineRig", "BaselineSpec", "SlideJaw"]
@@ -96,53 +100,91 @@ class BaselineGripper:
         self.body = -1
         self.finger_joints: list[int] = []
         self.pad_links: list[int] = []
+        self.mounted = False
+        self._base_velocity: np.ndarray | None = None
+        self._reflected_kg: dict[int, float] = {}
+        """A slide's link → the rotor inertia added to its mass [kg]: inertia, not weight."""
 
     # --- geometry (the gripper's model) -------------------------------------------------
-    def joint_for_gap(self, gap_m: float) -> float:
+    @classmethod
+    def joint_for_gap(cls, gap_m: float) -> float:
         """The finger joints' value at pad gap ``gap_m``."""
         raise NotImplementedError
 
-    def gap_for_joint(self, q: float) -> float:
+    @classmethod
+    def gap_for_joint(cls, q: float) -> float:
         """The pad gap [m] at joint value ``q``."""
         raise NotImplementedError
 
-    def force_per_effort(self, q: float) -> float:
+    @classmethod
+    def force_per_effort(cls, q: float) -> float:
         """Grip force (normal force of one pad) per unit joint effort at ``q``, by
         virtual work: 2·F·d(gap/2) = 2·effort·dq.
         """
         raise NotImplementedError
 
-    def pad_centre_hand(self, gap_m: float) -> np.ndarray:
+    @classmethod
+    def pad_centre_hand(cls, gap_m: float) -> np.ndarray:
         """The midpoint between the pads' centres at gap ``gap_m`` (hand frame [m])."""
         raise NotImplementedError
 
-    def motor_rpm_for_gap_rate(self, gap_rate_m_s: float, gap_m: float) -> float:
+    @classmethod
+    def motor_rpm_for_gap_rate(cls, gap_rate_m_s: float, gap_m: float) -> float:
         """The motor speed [rpm] that closes the gap at ``gap_rate_m_s`` at gap ``gap_m``:
         d(gap)/dt = 2·q̇·d(gap/2)/dq, and d(gap/2)/dq = 1/:meth:`force_per_effort`.
         """
-        q_rate = 0.5 * gap_rate_m_s * self.force_per_effort(self.joint_for_gap(gap_m))
-        return rad_s_to_rpm(self.drive.gear_ratio * q_rate)
+        q_rate = 0.5 * gap_rate_m_s * cls.force_per_effort(cls.joint_for_gap(gap_m))
+        return rad_s_to_rpm(cls.drive.gear_ratio * q_rate)
 
-    def force_for_current(self, current_a: float, gap_m: float) -> float:
+    @classmethod
+    def force_for_current(cls, current_a: float, gap_m: float) -> float:
         """The stall grip force [N] the drive makes at ``current_a`` and ``gap_m``."""
-        return current_a * self.drive.effort_per_a * self.force_per_effort(self.joint_for_gap(gap_m))
+        return current_a * cls.drive.effort_per_a * cls.force_per_effort(cls.joint_for_gap(gap_m))
 
     # --- the body -----------------------------------------------------------------------
-    def _load_hand(self, urdf: str, T_hand_to_world: Pose) -> tuple[dict[str, int], dict[str, int]]:
-        """Load ``urdf`` as :attr:`body`, fixed at ``T_hand_to_world`` with the file's
-        inertias; returns its (joint name → index, link name → index) maps.
+    def _load_hand(
+        self, urdf: str, T_hand_to_world: Pose, mounted: bool = False
+    ) -> tuple[dict[str, int], dict[str, int]]:
+        """Load ``urdf`` as :attr:`body` at ``T_hand_to_world`` with the file's inertias,
+        its base fixed in the world unless ``mounted``; returns its (joint name → index,
+        link name → index) maps.
         """
         c = self.world.client
+        self.mounted = mounted
         pos, orn = T_hand_to_world
         self.body = pb.loadURDF(
             urdf,
             basePosition=list(pos),
             baseOrientation=list(orn),
-            useFixedBase=True,
+            useFixedBase=not mounted,
             flags=pb.URDF_USE_INERTIA_FROM_FILE,
             physicsClientId=c,
         )
         return name_maps(self.body, c)
+
+    def mass_properties(self) -> tuple[float, np.ndarray]:
+        """The hand's mass [kg] and centre of mass (hand frame [m]) as built, from the
+        simulator's links (a fixed base counts as massless there: it is not carried).
+        """
+        c = self.world.client
+        # PyBullet gives the base's inertial frame; the hand frame is the URDF link's
+        com_pos, com_orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        info = pb.getDynamicsInfo(self.body, -1, physicsClientId=c)
+        local_pos, local_orn = pb.invertTransform(info[3], info[4])
+        hand_pos, hand_orn = pb.multiplyTransforms(com_pos, com_orn, local_pos, local_orn)
+        inv_pos, inv_orn = pb.invertTransform(hand_pos, hand_orn)
+        mass, moment = 0.0, np.zeros(3)
+        for link in range(-1, pb.getNumJoints(self.body, physicsClientId=c)):
+            m = float(pb.getDynamicsInfo(self.body, link, physicsClientId=c)[0])
+            if link == -1:
+                com = com_pos
+            else:  # a link state's first entry is its centre of mass
+                com = pb.getLinkState(self.body, link, computeForwardKinematics=True, physicsClientId=c)[0]
+            m -= self._reflected_kg.get(link, 0.0)  # inertia, not mass
+            local = pb.multiplyTransforms(inv_pos, inv_orn, com, (0.0, 0.0, 0.0, 1.0))[0]
+            mass += m
+            moment += m * np.asarray(local)
+        return mass, (moment / mass if mass > 0.0 else moment)
 
     def set_gap(self, gap_m: float) -> None:
         """Put both fingers at ``gap_m`` (before stepping)."""
@@ -174,6 +216,7 @@ class BaselineGripper:
             info = pb.getDynamicsInfo(self.body, j, physicsClientId=c)
             if pb.getJointInfo(self.body, j, physicsClientId=c)[2] == pb.JOINT_PRISMATIC:
                 pb.changeDynamics(self.body, j, mass=info[0] + self.drive.reflected_inertia, physicsClientId=c)
+                self._reflected_kg[j] = self.drive.reflected_inertia
             else:  # the joint axes are the link frames' y axes
                 ixx, iyy, izz = info[2]
                 pb.changeDynamics(
@@ -188,6 +231,8 @@ class BaselineGripper:
         c = self.world.client
         states = pb.getJointStates(self.body, self.finger_joints, physicsClientId=c)
         b = self.drive.joint_damping
+        if self.mounted and self._reflected_kg:
+            self._carry_rotor_inertia()
         pb.setJointMotorControlArray(
             self.body,
             self.finger_joints,
@@ -195,6 +240,25 @@ class BaselineGripper:
             forces=[effort - b * s[1] for s in states],
             physicsClientId=c,
         )
+
+    def _carry_rotor_inertia(self) -> None:
+        """On an arm: a slide's added mass is the rotor's inertia reflected through the
+        gear, which resists the slide's motion relative to the hand only — not its
+        weight, nor the hand's own acceleration (the rotor rides in the hand). Each step,
+        each slide is pushed by that mass times the hand's acceleration (from its
+        velocity over the last step) less gravity, so that it carries only its own
+        mass with the hand.
+        """
+        c = self.world.client
+        dt = self.world.settings.timestep_s
+        v = np.asarray(pb.getBaseVelocity(self.body, physicsClientId=c)[0])
+        a = (v - self._base_velocity) / dt if self._base_velocity is not None else np.zeros(3)
+        self._base_velocity = v
+        lift = a + np.array([0.0, 0.0, self.world.settings.gravity_m_s2])
+        for link, kg in self._reflected_kg.items():
+            com = pb.getLinkState(self.body, link, physicsClientId=c)[0]
+            force = [float(kg * x) for x in lift]
+            pb.applyExternalForce(self.body, link, force, com, pb.WORLD_FRAME, physicsClientId=c)
 
     def joint_position(self) -> float:
         """The finger joints' mean value (the motor turns both)."""
@@ -216,21 +280,25 @@ class SlideJaw(BaselineGripper):
     pad_inner_offset_m: float
     pad_centre_m: tuple[float, float, float]
 
-    def joint_for_gap(self, gap_m: float) -> float:
+    @classmethod
+    def joint_for_gap(cls, gap_m: float) -> float:
         """Finger travel [m] at pad gap ``gap_m``."""
-        return 0.5 * gap_m - self.pad_inner_offset_m
+        return 0.5 * gap_m - cls.pad_inner_offset_m
 
-    def gap_for_joint(self, q: float) -> float:
+    @classmethod
+    def gap_for_joint(cls, q: float) -> float:
         """Pad gap [m] at finger travel ``q``."""
-        return 2.0 * (q + self.pad_inner_offset_m)
+        return 2.0 * (q + cls.pad_inner_offset_m)
 
-    def force_per_effort(self, q: float) -> float:
+    @classmethod
+    def force_per_effort(cls, q: float) -> float:
         """A slide: the finger's force is the pad's."""
         return 1.0
 
-    def pad_centre_hand(self, gap_m: float) -> np.ndarray:
+    @classmethod
+    def pad_centre_hand(cls, gap_m: float) -> np.ndarray:
         """Midway between the pads (hand frame [m])."""
-        return np.array(self.pad_centre_m)
+        return np.array(cls.pad_centre_m)
 
 
 class BaselineRig:
@@ -282,6 +350,20 @@ class BaselineRig:
         self.world.step()
         self.driver.sense(dt, self.gripper.joint_position())
         return self.driver.read()
+
+    def truth(self) -> TruthSample:
+        """Ground truth now: each finger's pad (``pad``) against the object, the object's pose."""
+        c = self.world.client
+        g = self.gripper
+        contacts = {
+            f: {"pad": contact_on(c, g.body, link, self.obj) if self.obj is not None else NO_CONTACT}
+            for f, link in zip(FINGERS, g.pad_links, strict=True)
+        }
+        pose = None
+        if self.obj is not None:
+            pos, orn = pb.getBasePositionAndOrientation(self.obj, physicsClientId=c)
+            pose = ((pos[0], pos[1], pos[2]), (orn[0], orn[1], orn[2], orn[3]))
+        return TruthSample(self.world.t, {}, contacts, pose, 0.0)
 
     def pad_normal_n(self) -> list[float]:
         """Each pad's total normal force on the object [N] (ground truth, right first)."""

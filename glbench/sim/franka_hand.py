@@ -8,15 +8,12 @@ stroke, grasping force 70 N continuous and 140 N peak; the width changes at up t
 
 from __future__ import annotations
 
-import hashlib
-import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from glbench.driver.direct import DirectDriveParams
 from glbench.errors import AssetError
-from glbench.io import write_atomic
-from glbench.robots.arms import resolve_meshes, robot_data_dir
+from glbench.robots.arms import cached_urdf, resolve_meshes, robot_data_dir
 from glbench.sim.baseline import BaselineSpec, SlideJaw
 from glbench.sim.gl_robot import Pose
 from glbench.sim.world import World
@@ -70,12 +67,7 @@ def franka_hand_urdf(cache_dir: Path | None = None) -> Path:
     missing = [n for n in (*_LINKS, *_JOINTS) if n not in found]
     if missing:
         raise AssetError(f"{src}: the Franka Hand's {', '.join(missing)} not found")
-    text = ET.tostring(keep, encoding="unicode")
-    digest = hashlib.sha256((text + str(src)).encode()).hexdigest()[:16]
-    path = (cache_dir or Path(tempfile.gettempdir()) / "glbench-urdf") / f"franka_hand_{digest}.urdf"
-    if not path.is_file():
-        write_atomic(path, '<?xml version="1.0"?>\n' + text + "\n")
-    return path
+    return cached_urdf("franka_hand", keep, str(src), cache_dir)
 
 
 class FrankaHand(SlideJaw):
@@ -85,6 +77,7 @@ class FrankaHand(SlideJaw):
         world: the world.
         T_hand_to_world: where the hand (``panda_hand`` frame) is.
         gap_m: the initial pad gap [m].
+        mounted: a free base, for an arm to carry (else fixed in the world).
     """
 
     spec = FRANKA_HAND
@@ -95,9 +88,9 @@ class FrankaHand(SlideJaw):
     pad_centre_m = (0.0, 0.0, _FINGER_ORIGIN_Z_M + _TIP_CENTRE_Z_M)
     """Midpoint between the rubber tips' centres."""
 
-    def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float) -> None:
+    def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float, *, mounted: bool = False) -> None:
         super().__init__(world)
-        joints, links = self._load_hand(str(franka_hand_urdf()), T_hand_to_world)
+        joints, links = self._load_hand(str(franka_hand_urdf()), T_hand_to_world, mounted)
         self.finger_joints = [joints["panda_finger_joint2"], joints["panda_finger_joint1"]]  # right (−y) first
         self.pad_links = [links["panda_rightfinger"], links["panda_leftfinger"]]
         self._configure()

@@ -71,6 +71,9 @@ reflected 0.68 kg·m²) it gives ζ = 5 / (2·√(84 × 0.68)) ≈ 0.33, where t
 _PROXIMAL_KG = 0.040
 _TIP_KG = 0.030
 """Link masses (designed; the whole 2F-85 is 0.9 kg, most of it in the palm)."""
+_PALM_KG = 0.9 - 2.0 * (_PROXIMAL_KG + _TIP_KG)
+"""The palm, carried on an arm: the 2F-85's 0.9 kg (the manual's section 6.1) less the
+four links, 0.76 kg."""
 
 
 class Robotiq2F85Like(BaselineGripper):
@@ -80,6 +83,8 @@ class Robotiq2F85Like(BaselineGripper):
         world: the world.
         T_hand_to_world: where the hand is.
         gap_m: the initial pad gap [m].
+        mounted: a free base of the palm's mass, for an arm to carry (else fixed in
+            the world).
     """
 
     spec = ROBOTIQ_2F85_LIKE
@@ -95,8 +100,9 @@ class Robotiq2F85Like(BaselineGripper):
     both ways — Bullet's torsional rows on these pad links, not understood yet; measured
     with ``tests/test_pull.py``'s pull-out."""
 
-    def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float) -> None:
+    def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float, *, mounted: bool = False) -> None:
         super().__init__(world)
+        self.mounted = mounted
         c = world.client
         palm = pb.createCollisionShape(
             pb.GEOM_BOX, halfExtents=[0.0425, 0.02, 0.03], collisionFramePosition=[0, 0, -0.03], physicsClientId=c
@@ -127,7 +133,7 @@ class Robotiq2F85Like(BaselineGripper):
             inertial += [[0, 0, 0.5 * _L_M], [-sign * _PAD_INSET_M, 0, _PAD_HALF_M[2] - _PAD_BASE_M]]
         pos, orn = T_hand_to_world
         self.body = pb.createMultiBody(
-            0.0,
+            _PALM_KG if mounted else 0.0,
             palm,
             -1,
             basePosition=list(pos),
@@ -158,19 +164,23 @@ class Robotiq2F85Like(BaselineGripper):
         for tip in (1, 3):
             pb.resetJointState(self.body, tip, -self.joint_for_gap(gap_m), physicsClientId=c)
 
-    def joint_for_gap(self, gap_m: float) -> float:
+    @classmethod
+    def joint_for_gap(cls, gap_m: float) -> float:
         """Knuckle angle [rad] at pad gap ``gap_m``."""
         return math.asin((0.5 * gap_m - _PIVOT_X_M + _PAD_INSET_M) / _L_M)
 
-    def gap_for_joint(self, q: float) -> float:
+    @classmethod
+    def gap_for_joint(cls, q: float) -> float:
         """Pad gap [m] at knuckle angle ``q``."""
         return 2.0 * (_PIVOT_X_M - _PAD_INSET_M + _L_M * math.sin(q))
 
-    def force_per_effort(self, q: float) -> float:
+    @classmethod
+    def force_per_effort(cls, q: float) -> float:
         """F = τ / (L·cos q): the pad translates by L·cos q per radian of the knuckle."""
         return 1.0 / (_L_M * math.cos(q))
 
-    def pad_centre_hand(self, gap_m: float) -> np.ndarray:
+    @classmethod
+    def pad_centre_hand(cls, gap_m: float) -> np.ndarray:
         """Midpoint between the pads' centres (hand frame [m])."""
-        q = self.joint_for_gap(gap_m)
+        q = cls.joint_for_gap(gap_m)
         return np.array([0.0, 0.0, _L_M * math.cos(q) + _PAD_HALF_M[2] - _PAD_BASE_M])

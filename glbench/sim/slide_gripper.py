@@ -158,15 +158,16 @@ class SlideGripper(SlideJaw):
         world: the world.
         T_hand_to_world: where the URDF's base (the hand frame) is.
         gap_m: the initial pad gap [m].
+        mounted: a free base, for an arm to carry (else fixed in the world).
     """
 
     config: SlideGripperConfig
     closing_sign = -1.0  # the joints grow as the fingers open
 
-    def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float) -> None:
+    def __init__(self, world: World, T_hand_to_world: Pose, gap_m: float, *, mounted: bool = False) -> None:
         super().__init__(world)
         c = world.client
-        joints, links = self._load_hand(str(self.config.urdf), T_hand_to_world)
+        joints, links = self._load_hand(str(self.config.urdf), T_hand_to_world, mounted)
         for what, names, table in (
             ("fingers.joints", self.config.finger_joints, joints),
             ("fingers.pads", self.config.pad_links, links),

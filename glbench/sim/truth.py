@@ -1,8 +1,8 @@
 """Ground truth from the simulator — for scoring only, never for the estimator.
 
-Per finger and phalanx: the normal and friction force the object feels, and the contact
-point; the passive joint angles; the grasp mode (which phalanges touch); the object's
-pose.
+Per finger and phalanx (a baseline gripper's finger has one: its ``pad``): the normal
+and friction force the object feels, and the contact point; the passive joint angles;
+the grasp mode (which phalanges touch); the object's pose.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from glbench.description.gl_robot import FINGERS
 from glbench.mechanism.params import PHALANX_NAMES, GraspMode
 from glbench.sim.gl_robot import GLRobotBody, Pose
 
-__all__ = ["PhalanxContact", "TruthSample", "sample_truth"]
+__all__ = ["NO_CONTACT", "PhalanxContact", "TruthSample", "contact_on", "sample_truth"]
 
 
 @dataclass(frozen=True)
@@ -48,10 +48,11 @@ class TruthSample:
 
     Attributes:
         t: simulated time [s].
-        theta_rad: finger → (θ1, θ2, θ3).
-        contacts: finger → phalanx → :class:`PhalanxContact`.
+        theta_rad: finger → (θ1, θ2, θ3) (GL-Robot; empty for a baseline gripper).
+        contacts: finger → phalanx (GL-Robot's ``proximal``, ``intermediate``,
+            ``distal``; a baseline's ``pad``) → :class:`PhalanxContact`.
         object_pose: object pose (position, quaternion xyzw), or None.
-        nut_position_m: the nut's joint value [m].
+        nut_position_m: the nut's joint value [m] (GL-Robot; 0 for a baseline).
     """
 
     t: float
@@ -61,22 +62,27 @@ class TruthSample:
     nut_position_m: float
 
     def mode(self, finger: str) -> GraspMode:
-        """The grasp mode of ``finger``: none, parallel (distal only) or enveloping (a
-        proximal or intermediate contact).
+        """The grasp mode of ``finger``: none, parallel (the distal phalanx or a pad only)
+        or enveloping (a proximal or intermediate contact).
         """
-        touch = [self.contacts[finger][p].touching for p in PHALANX_NAMES]
-        if not any(touch):
+        touch = {p: c.touching for p, c in self.contacts[finger].items()}
+        if not any(touch.values()):
             return "none"
-        return "enveloping" if touch[0] or touch[1] else "parallel"
+        return "enveloping" if any(touch.get(p, False) for p in PHALANX_NAMES[:2]) else "parallel"
 
     def total_normal_n(self, finger: str | None = None) -> float:
         """Sum of the normal forces of one finger, or of both [N]."""
         fingers = FINGERS if finger is None else (finger,)
-        return float(sum(self.contacts[f][p].normal_n for f in fingers for p in PHALANX_NAMES))
+        return float(sum(c.normal_n for f in fingers for c in self.contacts[f].values()))
 
 
-def _contact(robot: GLRobotBody, obj: int, link: int) -> PhalanxContact:
-    points = pb.getContactPoints(bodyA=robot.body, bodyB=obj, linkIndexA=link, physicsClientId=robot.world.client)
+NO_CONTACT = PhalanxContact(0.0, 0.0, (0.0, 0.0, 0.0), (float("nan"),) * 3)
+"""A phalanx that touches nothing."""
+
+
+def contact_on(client: int, body: int, link: int, obj: int) -> PhalanxContact:
+    """Link ``link`` of ``body`` against body ``obj``, summed over its contact points."""
+    points = pb.getContactPoints(bodyA=body, bodyB=obj, linkIndexA=link, physicsClientId=client)
     normal = 0.0
     force = np.zeros(3)
     friction = np.zeros(3)
@@ -98,9 +104,11 @@ def sample_truth(robot: GLRobotBody, obj: int | None) -> TruthSample:
     """Read the ground truth of ``robot`` grasping body ``obj`` (or nothing)."""
     c = robot.world.client
     theta = {f: robot.phalanx_angles(f) for f in FINGERS}
-    empty = PhalanxContact(0.0, 0.0, (0.0, 0.0, 0.0), (float("nan"),) * 3)
     contacts = {
-        f: {p: (_contact(robot, obj, robot.link[f"{f}_{p}"]) if obj is not None else empty) for p in PHALANX_NAMES}
+        f: {
+            p: (contact_on(c, robot.body, robot.link[f"{f}_{p}"], obj) if obj is not None else NO_CONTACT)
+            for p in PHALANX_NAMES
+        }
         for f in FINGERS
     }
     pose: Pose | None = None

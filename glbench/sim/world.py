@@ -163,6 +163,13 @@ class World:
             self._watched.append(int(body))
         return int(body)
 
+    def aabb(self, body: int, link: int = -1) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """The axis-aligned box around ``body``'s link ``link`` (−1: its base), world [m]:
+        (lowest corner, highest corner), collision margins included.
+        """
+        lo, hi = pb.getAABB(body, link, physicsClientId=self.client)
+        return (lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2])
+
     def base_pose(self, body: int) -> tuple[np.ndarray, tuple[float, float, float, float]]:
         """``body``'s base position (world) [m] and orientation (xyzw)."""
         pos, orn = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from glbench.errors import ParameterError
 from glbench.grippers.base import GripperSpec
@@ -19,6 +20,9 @@ from glbench.sim.robotiq_like import Robotiq2F85Like
 from glbench.trials.pull import PullBench, baseline_block_bench, gl_block_bench, gl_cylinder_bench
 from glbench.trials.ring import RingBench, baseline_ring_bench, gl_robot_ring_bench
 from glbench.trials.squeeze import SqueezeBench, baseline_squeeze_bench, gl_robot_squeeze_bench
+
+if TYPE_CHECKING:
+    from glbench.trials.pick import PickHand
 
 __all__ = ["GL_ROBOT", "PARALLEL_JAW", "ROBOTIQ_2F85_LIKE", "BaselineOnBench", "GLRobotOnBench", "slide_gripper"]
 
@@ -89,6 +93,12 @@ class GLRobotOnBench:
         """See :meth:`glbench.grippers.Gripper.cylinder_bench`."""
         return gl_cylinder_bench(f"cylinder_switch_{round(theta1_deg)}deg", speed_rpm, fidelity, seed)
 
+    def pick_hand(self) -> PickHand:
+        """See :meth:`glbench.grippers.Gripper.pick_hand`: GL-Robot in the arm's URDF."""
+        from glbench.trials.pick import GLRobotHand
+
+        return GLRobotHand(DEFAULT_PARAMS, self.spec.full_current_a)
+
 
 class BaselineOnBench:
     """A baseline gripper (:class:`glbench.sim.baseline.BaselineGripper` subclass
@@ -118,7 +128,9 @@ class BaselineOnBench:
             ceiling_a,
             calibration_currents_a,
             ceiling_a,
+            on_arm=True,
         )
+        self._hand: PickHand | None = None
 
     def squeeze_bench(self, pose: Mapping[str, float], speed: float, fidelity: str, seed: int) -> SqueezeBench:
         """See :meth:`glbench.grippers.Gripper.squeeze_bench`."""
@@ -143,6 +155,16 @@ class BaselineOnBench:
             ParameterError: always.
         """
         raise ParameterError("grasp", f"{self.spec.name} makes parallel grasps only")
+
+    def pick_hand(self) -> PickHand:
+        """See :meth:`glbench.grippers.Gripper.pick_hand`: the hand bolted to the flange
+        (:class:`glbench.trials.pick.JawOnArm`).
+        """
+        if self._hand is None:
+            from glbench.trials.pick import JawOnArm
+
+            self._hand = JawOnArm(self.cls, self.spec.full_current_a)
+        return self._hand
 
 
 def slide_gripper(path: str | Path) -> BaselineOnBench:

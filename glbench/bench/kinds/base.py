@@ -50,6 +50,7 @@ Outcome = Literal[
     "dropped_in_hold",
     "dropped_in_shake",
     "arm_overload",
+    "too_wide",
     "invalid_simulation",
 ]
 """A trial's outcome: ``success`` or a named failure (the runner adds ``error`` for a

@@ -2,12 +2,51 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 from glbench.bench.entries import Entry
 from glbench.bench.kinds.base import OPTIONAL, Outcome, Param, TrialOutcome, check_params, err
 
-__all__ = ["PickLift"]
+if TYPE_CHECKING:
+    from glbench.objects.spec import ObjectSpec
+
+__all__ = ["GROUPS", "Group", "PickLift"]
+
+
+@dataclass(frozen=True)
+class Group:
+    """A group of objects the grippers are compared on (an object may be in several).
+
+    Attributes:
+        name: the group's name.
+        description: what puts an object in it.
+        holds: whether an object's spec is in it.
+    """
+
+    name: str
+    description: str
+    holds: Callable[[ObjectSpec], bool]
+
+
+HEAVY_KG = 0.5
+"""A heavy object weighs this or more: the mustard bottle (603 g), the hammer (665 g), the
+power drill (895 g) and the paper's dumbbells."""
+THIN_M = 0.010
+"""A thin object's smallest extent is this or less: the coin (1.85 mm), the paper sheet,
+the crisp."""
+LARGE_M = 0.080
+"""A large object is this wide or more every way: no baseline's stroke (80–85 mm) spans it
+whichever way it is turned."""
+GROUPS: tuple[Group, ...] = (
+    Group("tools", "hand tools (tagged 'tool' in their specs)", lambda s: "tool" in s.tags),
+    Group("fragile", "items with a break criterion", lambda s: s.fragile is not None),
+    Group("heavy", f"{HEAVY_KG} kg or more", lambda s: s.mass_kg >= HEAVY_KG),
+    Group("thin", f"smallest extent {1e3 * THIN_M:.0f} mm or less", lambda s: min(s.size_m) <= THIN_M),
+    Group("large", f"{1e3 * LARGE_M:.0f} mm or more every way", lambda s: min(s.size_m) >= LARGE_M),
+)
+"""The groups of the pick-and-lift comparison (the leaderboard's per-group table)."""
 
 
 def _arm_names() -> list[str]:
@@ -57,19 +96,14 @@ class PickLift:
                 raise err(task, "objects", f"unknown object {n!r} (see `glbench list objects`)")
         return out
 
-    CLOSES = (("model", "current-limit"), ("ms-lstm", "force-feedback"))
-    """The (estimator, controller) pairs the pick closes with
-    (:func:`glbench.trials.pick.run_pick`): the planner's current limit (the model's
-    current for the plan's force at the planned width), or force feedback on ``ms-lstm``
-    under that current; for a gripper that goes on the arm (:attr:`GripperSpec.on_arm`:
-    baseline grippers are not mounted on the arm yet)."""
-
     def points(self, params: dict[str, Any], entry: Entry) -> list[dict[str, Any]]:
-        """One point per object and canonical grasp (for the supported entry)."""
+        """One point per object and canonical grasp, for an entry whose gripper goes on
+        the arm (:attr:`GripperSpec.on_arm`).
+        """
         from glbench.grippers import gripper_spec
         from glbench.objects import object_set
 
-        if not gripper_spec(entry.gripper).on_arm or (entry.estimator, entry.controller) not in self.CLOSES:
+        if not gripper_spec(entry.gripper).on_arm:
             return []
         objs = object_set()
         names = objs.names(params["category"]) if "category" in params else params["objects"]
@@ -79,12 +113,20 @@ class PickLift:
         self, params: dict[str, Any], point: dict[str, Any], seed: int, fidelity: str, entry: Entry
     ) -> TrialOutcome:
         """One pick-and-lift (:func:`glbench.trials.pick.run_pick`)."""
+        from glbench.bench.entries import CONTROLLERS, make_controller, make_estimator
+        from glbench.grippers import gripper
         from glbench.objects import object_set
-        from glbench.trials.pick import run_pick
+        from glbench.trials.pick import PickClose, run_pick
 
         objs = object_set()
         spec = objs.spec(point["object"])
         expect = next(g.expect_lift for g in spec.grasps if g.name == point["grasp"])
+
+        def make(setup, force_n, speed_rpm, ceiling_a, truth):  # type: ignore[no-untyped-def]
+            estimator = make_estimator(entry, setup, truth)
+            return estimator, make_controller(entry, estimator, force_n, speed_rpm, ceiling_a)
+
+        close = PickClose(make, feedback=not CONTROLLERS.get(entry.controller).needs_current)
         r = run_pick(
             point["object"],
             point["grasp"],
@@ -96,7 +138,8 @@ class PickLift:
             hold_s=params["hold_s"],
             shake_m=params["shake_m"],
             shake_cycles=params["shake_cycles"],
-            controller=entry.controller,
+            hand=gripper(entry.gripper).pick_hand(),
+            close=close,
         )
         outcome: Outcome = "success" if r.outcome == "lifted" else r.outcome
         figures: dict[str, float | str | None] = {
@@ -109,7 +152,10 @@ class PickLift:
             "com_rise_m": r.com_rise_m,
             "tilt_rad": r.plan.tilt_rad,
             "distance_m": r.distance_m,
+            "width_m": r.plan.width_m,
+            "set_force_n": r.plan.force_n,
             "expected_to_lift": "yes" if expect else "no",
+            "groups": ",".join(g.name for g in GROUPS if g.holds(spec)),
         }
         if r.detail:
             figures["detail"] = r.detail
