@@ -81,7 +81,41 @@ NO_CONTACT = PhalanxContact(0.0, 0.0, (0.0, 0.0, 0.0), (float("nan"),) * 3)
 
 
 def contact_on(client: int, body: int, link: int, obj: int) -> PhalanxContact:
-    """Link ``link`` of ``body`` against body ``obj``, summed over its contact points."""
+    """Link ``link`` of ``body`` against body ``obj``, summed over its contact points
+    (plain floats: this runs for every phalanx at every tick a protocol observes, and
+    numpy on three-vectors cost 40 µs a call; the sums are the same operations in the
+    same order).
+    """
+    points = pb.getContactPoints(bodyA=body, bodyB=obj, linkIndexA=link, physicsClientId=client)
+    if not points:
+        return NO_CONTACT
+    normal = 0.0
+    fx = fy = fz = 0.0  # on the object: normal and friction
+    rx = ry = rz = 0.0  # friction alone
+    wx = wy = wz = 0.0  # normal-weighted contact points
+    for cp in points:
+        fn = float(cp[9])
+        nx, ny, nz = cp[7]  # from the object (B) towards the robot (A)
+        f1, (ax, ay, az) = float(cp[10]), cp[11]
+        f2, (bx, by, bz) = float(cp[12]), cp[13]
+        px, py, pz = cp[6]
+        normal += fn
+        fx += -fn * nx + f1 * ax + f2 * bx
+        fy += -fn * ny + f1 * ay + f2 * by
+        fz += -fn * nz + f1 * az + f2 * bz
+        rx += f1 * ax + f2 * bx
+        ry += f1 * ay + f2 * by
+        rz += f1 * az + f2 * bz
+        wx += fn * px
+        wy += fn * py
+        wz += fn * pz
+    point = (wx / normal, wy / normal, wz / normal) if normal > 0.0 else (float("nan"),) * 3
+    friction = float(np.linalg.norm(np.array([rx, ry, rz])))
+    return PhalanxContact(normal, friction, (fx, fy, fz), point)
+
+
+def _contact_reference(client: int, body: int, link: int, obj: int) -> PhalanxContact:
+    """:func:`contact_on` in numpy (its reference, for the test that they agree)."""
     points = pb.getContactPoints(bodyA=body, bodyB=obj, linkIndexA=link, physicsClientId=client)
     normal = 0.0
     force = np.zeros(3)
@@ -89,7 +123,7 @@ def contact_on(client: int, body: int, link: int, obj: int) -> PhalanxContact:
     weighted = np.zeros(3)
     for cp in points:
         fn = float(cp[9])
-        n_on_b = np.array(cp[7])  # points from the object (B) towards the robot (A)
+        n_on_b = np.array(cp[7])
         f1 = float(cp[10]) * np.array(cp[11])
         f2 = float(cp[12]) * np.array(cp[13])
         normal += fn

@@ -1,0 +1,41 @@
+"""Ground truth (:mod:`glbench.sim.truth`): the per-phalanx contact sums in plain floats
+are the numpy reference's, to the bit."""
+
+from __future__ import annotations
+
+import math
+
+from glbench.description.gl_robot import FINGERS
+from glbench.driver import DriverCommand
+from glbench.mechanism.params import PHALANX_NAMES
+from glbench.sim.agreement import current_for_force, pinch_rig
+from glbench.sim.truth import NO_CONTACT, _contact_reference, contact_on
+
+
+def _same(a: float, b: float) -> bool:
+    return (math.isnan(a) and math.isnan(b)) or a == b
+
+
+def test_the_contact_sums_are_the_numpy_references_to_the_bit():
+    rig = pinch_rig(50.0, fidelity="transmission")
+    try:
+        command = DriverCommand(speed_rpm=60.0, current_limit_a=current_for_force(50.0, 100.0))
+        touching = 0
+        for tick in range(3000):
+            rig.tick(command)
+            if tick % 50:
+                continue
+            for f in FINGERS:
+                for p in PHALANX_NAMES:
+                    link = rig.robot.link[f"{f}_{p}"]
+                    fast = contact_on(rig.world.client, rig.robot.body, link, rig.obj)
+                    ref = _contact_reference(rig.world.client, rig.robot.body, link, rig.obj)
+                    touching += fast.touching
+                    assert fast.normal_n == ref.normal_n and fast.friction_n == ref.friction_n
+                    assert fast.force_on_object_n == ref.force_on_object_n
+                    assert all(_same(a, b) for a, b in zip(fast.point_m, ref.point_m, strict=True))
+                    if fast is NO_CONTACT:  # no contact point at all
+                        assert ref == NO_CONTACT or not ref.touching
+        assert touching > 20  # the pads pressed the posts for most of the samples
+    finally:
+        rig.world.close()
