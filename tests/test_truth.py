@@ -5,11 +5,34 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+import pybullet as pb
+
 from glbench.description.gl_robot import FINGERS
 from glbench.driver import DriverCommand
 from glbench.mechanism.params import PHALANX_NAMES
 from glbench.sim.agreement import current_for_force, pinch_rig
-from glbench.sim.truth import NO_CONTACT, _contact_reference, contact_on
+from glbench.sim.truth import NO_CONTACT, PhalanxContact, contact_on
+
+
+def _contact_reference(client: int, body: int, link: int, obj: int) -> PhalanxContact:
+    """:func:`contact_on` as it was written in numpy: the reference it must equal."""
+    points = pb.getContactPoints(bodyA=body, bodyB=obj, linkIndexA=link, physicsClientId=client)
+    normal = 0.0
+    force = np.zeros(3)
+    friction = np.zeros(3)
+    weighted = np.zeros(3)
+    for cp in points:
+        fn = float(cp[9])
+        n_on_b = np.array(cp[7])
+        f1 = float(cp[10]) * np.array(cp[11])
+        f2 = float(cp[12]) * np.array(cp[13])
+        normal += fn
+        force += -fn * n_on_b + f1 + f2
+        friction += f1 + f2
+        weighted += fn * np.array(cp[6])
+    point = tuple(weighted / normal) if normal > 0.0 else (float("nan"),) * 3
+    return PhalanxContact(normal, float(np.linalg.norm(friction)), tuple(force), point)  # type: ignore[arg-type]
 
 
 def _same(a: float, b: float) -> bool:

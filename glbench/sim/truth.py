@@ -114,26 +114,6 @@ def contact_on(client: int, body: int, link: int, obj: int) -> PhalanxContact:
     return PhalanxContact(normal, friction, (fx, fy, fz), point)
 
 
-def _contact_reference(client: int, body: int, link: int, obj: int) -> PhalanxContact:
-    """:func:`contact_on` in numpy (its reference, for the test that they agree)."""
-    points = pb.getContactPoints(bodyA=body, bodyB=obj, linkIndexA=link, physicsClientId=client)
-    normal = 0.0
-    force = np.zeros(3)
-    friction = np.zeros(3)
-    weighted = np.zeros(3)
-    for cp in points:
-        fn = float(cp[9])
-        n_on_b = np.array(cp[7])
-        f1 = float(cp[10]) * np.array(cp[11])
-        f2 = float(cp[12]) * np.array(cp[13])
-        normal += fn
-        force += -fn * n_on_b + f1 + f2
-        friction += f1 + f2
-        weighted += fn * np.array(cp[6])
-    point = tuple(weighted / normal) if normal > 0.0 else (float("nan"),) * 3
-    return PhalanxContact(normal, float(np.linalg.norm(friction)), tuple(force), point)  # type: ignore[arg-type]
-
-
 def sample_truth(robot: GLRobotBody, obj: int | None) -> TruthSample:
     """Read the ground truth of ``robot`` grasping body ``obj`` (or nothing)."""
     c = robot.world.client
