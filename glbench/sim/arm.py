@@ -73,7 +73,7 @@ class ArmSim:
         c = world.client
         self.world = world
         self.kinematics = kinematics
-        self.body, self.joint, _ = load_arm_with_hand(kinematics, c)
+        self.body, self.joint, self.link = load_arm_with_hand(kinematics, c)
         self.arm_joints = [self.joint[n] for n in kinematics.spec.joints]
         if world.table_id is not None:
             # the arm stands on the table: its base (and the link on it) rest on the top
@@ -135,10 +135,9 @@ class ArmSim:
 
     def joint_by_link(self, link_name: str) -> int:
         """The index of the arm body's link ``link_name`` (its joint's index)."""
-        _, links = name_maps(self.body, self.world.client)
-        if link_name not in links:
+        if link_name not in self.link:
             raise ParameterError("link", f"{self.kinematics.spec.name} has no link {link_name!r}")
-        return links[link_name]
+        return self.link[link_name]
 
     def _check(self, q: Sequence[float] | NDArray[np.float64]) -> NDArray[np.float64]:
         q = np.asarray(q, dtype=float)

@@ -32,7 +32,7 @@ from glbench.sim.gl_robot import (
     Pose,
 )
 from glbench.sim.rig import Actor
-from glbench.sim.truth import NO_CONTACT, TruthSample, contact_on
+from glbench.sim.truth import NO_CONTACT, TruthSample, contact_on, object_pose
 from glbench.sim.world import World, name_maps
 
 __all__ = ["BaselineGripper", "BaselineRig", "BaselineSpec", "SlideJaw"]
@@ -359,25 +359,8 @@ class BaselineRig:
             f: {"pad": contact_on(c, g.body, link, self.obj) if self.obj is not None else NO_CONTACT}
             for f, link in zip(FINGERS, g.pad_links, strict=True)
         }
-        pose = None
-        if self.obj is not None:
-            pos, orn = pb.getBasePositionAndOrientation(self.obj, physicsClientId=c)
-            pose = ((pos[0], pos[1], pos[2]), (orn[0], orn[1], orn[2], orn[3]))
-        return TruthSample(self.world.t, {}, contacts, pose, 0.0)
+        return TruthSample(self.world.t, {}, contacts, object_pose(c, self.obj), 0.0)
 
     def pad_normal_n(self) -> list[float]:
         """Each pad's total normal force on the object [N] (ground truth, right first)."""
-        if self.obj is None:
-            return [0.0] * len(self.gripper.pad_links)
-        c = self.world.client
-        return [
-            float(
-                sum(
-                    cp[9]
-                    for cp in pb.getContactPoints(
-                        bodyA=self.gripper.body, bodyB=self.obj, linkIndexA=link, physicsClientId=c
-                    )
-                )
-            )
-            for link in self.gripper.pad_links
-        ]
+        return [contacts["pad"].normal_n for contacts in self.truth().contacts.values()]

@@ -16,7 +16,7 @@ from glbench.description.gl_robot import FINGERS
 from glbench.mechanism.params import PHALANX_NAMES, GraspMode
 from glbench.sim.gl_robot import GLRobotBody, Pose
 
-__all__ = ["NO_CONTACT", "PhalanxContact", "TruthSample", "contact_on", "sample_truth"]
+__all__ = ["NO_CONTACT", "PhalanxContact", "TruthSample", "contact_on", "object_pose", "sample_truth"]
 
 
 @dataclass(frozen=True)
@@ -114,6 +114,14 @@ def contact_on(client: int, body: int, link: int, obj: int) -> PhalanxContact:
     return PhalanxContact(normal, friction, (fx, fy, fz), point)
 
 
+def object_pose(client: int, obj: int | None) -> Pose | None:
+    """Body ``obj``'s base pose (position, quaternion xyzw), or None without a body."""
+    if obj is None:
+        return None
+    pos, orn = pb.getBasePositionAndOrientation(obj, physicsClientId=client)
+    return (pos[0], pos[1], pos[2]), (orn[0], orn[1], orn[2], orn[3])
+
+
 def sample_truth(robot: GLRobotBody, obj: int | None) -> TruthSample:
     """Read the ground truth of ``robot`` grasping body ``obj`` (or nothing)."""
     c = robot.world.client
@@ -125,8 +133,4 @@ def sample_truth(robot: GLRobotBody, obj: int | None) -> TruthSample:
         }
         for f in FINGERS
     }
-    pose: Pose | None = None
-    if obj is not None:
-        pos, orn = pb.getBasePositionAndOrientation(obj, physicsClientId=c)
-        pose = ((pos[0], pos[1], pos[2]), (orn[0], orn[1], orn[2], orn[3]))
-    return TruthSample(robot.world.t, theta, contacts, pose, robot.nut_position_m())
+    return TruthSample(robot.world.t, theta, contacts, object_pose(c, obj), robot.nut_position_m())
