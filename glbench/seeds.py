@@ -14,7 +14,7 @@ from typing import Literal
 
 import numpy as np
 
-__all__ = ["STREAMS", "Stream", "child_seed", "rng"]
+__all__ = ["STREAMS", "GaussianDraws", "Stream", "child_seed", "rng"]
 
 Stream = Literal["driver-noise", "domain"]
 STREAMS: tuple[Stream, ...] = ("driver-noise", "domain")
@@ -36,3 +36,32 @@ def child_seed(seed: int, stream: Stream) -> int:
 def rng(seed: int, stream: Stream) -> np.random.Generator:
     """A generator on ``stream`` of ``seed``."""
     return np.random.default_rng(child_seed(seed, stream))
+
+
+class GaussianDraws:
+    """Normal draws one at a time from ``generator``, fetched in blocks: ``draw(σ)`` is
+    ``generator.normal(0.0, σ)`` to the bit, the same values in the same order (NumPy
+    computes a normal as loc + scale × a standard normal, and a block of standard normals
+    is those draws in sequence), without a call into NumPy per draw (about 2 µs).
+    """
+
+    BLOCK = 512
+
+    def __init__(self, generator: np.random.Generator) -> None:
+        self._generator = generator
+        self._block: list[float] = []
+        self._next = 0
+
+    @property
+    def generator(self) -> np.random.Generator:
+        """The generator drawn from."""
+        return self._generator
+
+    def draw(self, sigma: float) -> float:
+        """One draw of N(0, σ²)."""
+        if self._next == len(self._block):
+            self._block = self._generator.standard_normal(self.BLOCK).tolist()
+            self._next = 0
+        z = self._block[self._next]
+        self._next += 1
+        return 0.0 + sigma * z

@@ -43,5 +43,13 @@ def test_the_drivers_noise_and_the_domain_randomisation_do_not_share_a_stream():
     assert _noisy_currents(3) == _noisy_currents(3)
     assert _noisy_currents(3) != _noisy_currents(4)
     driver = MotorDriver(DEFAULT_PARAMS, seed=3, noise=True)
-    assert driver._rng.bit_generator.state == rng(3, "driver-noise").bit_generator.state
-    assert driver._rng.bit_generator.state != rng(3, "domain").bit_generator.state
+    assert driver._noise_draws.generator.bit_generator.state == rng(3, "driver-noise").bit_generator.state
+    assert driver._noise_draws.generator.bit_generator.state != rng(3, "domain").bit_generator.state
+
+
+def test_block_draws_are_the_generators_normal_draws_to_the_bit():
+    from glbench.seeds import GaussianDraws
+
+    reference, blocks = rng(11, "driver-noise"), GaussianDraws(rng(11, "driver-noise"))
+    sigmas = [0.03 + 0.001 * (i % 97) for i in range(3 * GaussianDraws.BLOCK + 5)]  # across block edges
+    assert [blocks.draw(s) for s in sigmas] == [float(reference.normal(0.0, s)) for s in sigmas]

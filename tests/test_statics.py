@@ -173,3 +173,18 @@ def test_scalar_fast_path_equals_the_vectorised_model(params):
         assert a == pytest.approx(ta[i], abs=1e-12)
         assert (x1, x2, x3) == pytest.approx(tuple(x[i]), rel=1e-10, abs=1e-12)
         assert nut_ratio(params, a) == pytest.approx(float(nut_velocity_ratio(params, a)), rel=1e-12)
+
+
+def test_the_scalar_table_is_numpys_interp_to_the_bit():
+    from glbench.mechanism.scalar import LinearTable
+
+    rng = np.random.default_rng(3)
+    xs = np.sort(rng.uniform(-1.0, 2.0, 801))
+    ys = np.cumsum(rng.uniform(0.0, 1.0, 801))
+    table = LinearTable(xs.tolist(), ys.tolist())
+    # inside, on the nodes, at and beyond both ends
+    queries = [*rng.uniform(-1.5, 2.5, 5000).tolist(), *xs[:50].tolist(), float(xs[0]), float(xs[-1])]
+    for x in queries:
+        assert table(x) == float(np.interp(x, xs, ys))
+    with pytest.raises(ValueError, match="increase"):
+        LinearTable([0.0, 1.0, 1.0], [0.0, 1.0, 2.0])

@@ -62,3 +62,28 @@ def test_the_contact_sums_are_the_numpy_references_to_the_bit():
         assert touching > 20  # the pads pressed the posts for most of the samples
     finally:
         rig.world.close()
+
+
+def test_one_contact_query_gives_each_links_and_each_fingers_sums():
+    """The grouped query of a full sample and the grip's per-finger normals are the
+    per-link query's sums, to the bit."""
+    from glbench.sim.truth import contacts_on
+
+    rig = pinch_rig(50.0, fidelity="transmission", friction=0.5)
+    try:
+        command = DriverCommand(speed_rpm=60.0, current_limit_a=current_for_force(50.0, 100.0))
+        c, body = rig.world.client, rig.robot.body
+        links = [rig.robot.link[f"{f}_{p}"] for f in FINGERS for p in PHALANX_NAMES]
+        touching = 0
+        for tick in range(3000):
+            rig.tick(command)
+            if tick % 50:
+                continue
+            grouped = contacts_on(c, body, links, rig.obj)
+            assert grouped == [contact_on(c, body, link, rig.obj) for link in links]
+            truth = rig.truth()
+            assert rig.finger_normals_n() == [truth.total_normal_n(f) for f in FINGERS]
+            touching += truth.total_normal_n() > 0.0
+        assert touching > 20
+    finally:
+        rig.world.close()

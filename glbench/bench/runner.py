@@ -32,7 +32,7 @@ from glbench.bench.kinds import KINDS
 from glbench.bench.spec import SuiteSpec, TaskSpec
 from glbench.errors import GLBenchError, ParameterError
 
-__all__ = ["LOG_NAME", "RUN_NAME", "Trial", "expand", "run_suite", "trial_seed"]
+__all__ = ["LOG_NAME", "RUN_NAME", "Trial", "expand", "run_suite", "run_trial", "trial_seed"]
 
 LOG_NAME = "trials.jsonl"
 RUN_NAME = "run.json"
@@ -95,9 +95,10 @@ def expand(suite: SuiteSpec, seed: int, fidelity: str = "transmission") -> list[
     return trials
 
 
-def _run_one(args: tuple[Trial, str]) -> dict[str, Any]:
-    """Run one trial in a worker; any exception becomes the trial's recorded error."""
-    trial, fidelity = args
+def run_trial(trial: Trial, fidelity: str = "transmission") -> dict[str, Any]:
+    """Run one trial at ``fidelity``: its log record (what ``trials.jsonl`` holds). Any
+    exception becomes the trial's recorded error.
+    """
     start = time.perf_counter()
     outcome: str  # a kind's Outcome, or "error"
     try:
@@ -119,6 +120,11 @@ def _run_one(args: tuple[Trial, str]) -> dict[str, Any]:
         "error": error,
         "wall_s": time.perf_counter() - start,
     }
+
+
+def _run_one(args: tuple[Trial, str]) -> dict[str, Any]:
+    """:func:`run_trial` in a worker."""
+    return run_trial(*args)
 
 
 def _read_log(path: Path) -> list[dict[str, Any]]:

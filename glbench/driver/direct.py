@@ -15,11 +15,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from glbench.driver.motor import CurrentNoise
 from glbench.driver.types import DriverCommand, DriverReading, rpm_to_rad_s
 from glbench.errors import ParameterError
+from glbench.seeds import GaussianDraws
 from glbench.seeds import rng as random_stream
 
 __all__ = ["DirectDriveDriver", "DirectDriveParams"]
@@ -116,7 +115,9 @@ class DirectDriveDriver:
         self.params = params
         self._sign = closing_sign
         self._q0 = joint_position
-        self._rng = random_stream(seed, "driver-noise")
+        self._noise_draws = GaussianDraws(random_stream(seed, "driver-noise"))
+        self._dt = 0.0  # the period the speed filter's factor is for
+        self._speed_factor = 0.0
         self._noise = noise
         self._command = DriverCommand(speed_rpm=0.0, current_limit_a=0.0)
         self._t = 0.0
@@ -147,7 +148,7 @@ class DirectDriveDriver:
         current = p.velocity_kp_a_per_rad_s * error + p.velocity_ki_a_per_rad * self._integral
         if abs(current) < limit or current * error < 0.0:
             self._integral += error * dt  # conditional integration: no wind-up at the limit
-        self._current = float(np.clip(current, -limit, limit))
+        self._current = min(max(current, -limit), limit)
         return self._sign * p.effort_per_a * self._current
 
     def sense(self, dt: float, joint_position: float) -> None:
@@ -160,10 +161,12 @@ class DirectDriveDriver:
         counts = self._counts()
         raw = (counts - self._last_counts) * 2.0 * math.pi / p.encoder_counts_per_rev / dt
         self._last_counts = counts
-        self._speed_estimate += (raw - self._speed_estimate) * (1.0 - math.exp(-dt / p.velocity_filter_s))
+        if dt != self._dt:
+            self._dt, self._speed_factor = dt, 1.0 - math.exp(-dt / p.velocity_filter_s)
+        self._speed_estimate += (raw - self._speed_estimate) * self._speed_factor
         measured = self._current
         if self._noise:
-            measured += float(self._rng.normal(0.0, p.noise.sigma0_a + p.noise.sigma_per_a * abs(self._current)))
+            measured += self._noise_draws.draw(p.noise.sigma0_a + p.noise.sigma_per_a * abs(self._current))
         self._measured_current = round(measured / p.noise.resolution_a) * p.noise.resolution_a
 
     def _counts(self) -> int:

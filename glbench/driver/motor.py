@@ -21,11 +21,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from glbench.driver.types import DriverCommand, DriverReading, rpm_to_rad_s
 from glbench.errors import ParameterError
 from glbench.mechanism.params import GLRobotParams
+from glbench.seeds import GaussianDraws
 from glbench.seeds import rng as random_stream
 
 __all__ = ["DEFAULT_MOTOR", "CurrentNoise", "MotorDriver", "MotorParams"]
@@ -116,8 +115,10 @@ class MotorDriver:
     ) -> None:
         self.gripper = gripper
         self.motor = motor
-        self._rng = random_stream(seed, "driver-noise")
+        self._noise_draws = GaussianDraws(random_stream(seed, "driver-noise"))
         self._noise = noise
+        self._dt = 0.0  # the period the filters' factors below are for
+        self._current_factor = self._speed_factor = 0.0
         r, lead, rho = gripper.lead_screw_angles
         self._friction_per_n = r * (math.tan(lead + rho) - math.tan(lead))  # N·m per N of load
         self._t = 0.0
@@ -198,23 +199,25 @@ class MotorDriver:
         """
         m = self.motor
         cmd = self._command
+        if dt != self._dt:  # the first-order filters' factors for this period
+            self._dt = dt
+            self._current_factor = 1.0 - math.exp(-dt / m.current_time_constant_s)
+            self._speed_factor = 1.0 - math.exp(-dt / m.velocity_filter_s)
         limit = min(cmd.current_limit_a, m.max_current_a)
         # position loop → velocity set-point → velocity PI → current set-point (clamped)
-        speed_max = abs(rpm_to_rad_s(cmd.speed_rpm))
         if cmd.target_position_rad is None:
             speed_target = rpm_to_rad_s(cmd.speed_rpm)
         else:
+            speed_max = abs(rpm_to_rad_s(cmd.speed_rpm))
             measured = self._counts() * 2.0 * math.pi / m.encoder_counts_per_rev
-            speed_target = float(
-                np.clip(m.position_kp_per_s * (cmd.target_position_rad - measured), -speed_max, speed_max)
-            )
+            speed_target = min(max(m.position_kp_per_s * (cmd.target_position_rad - measured), -speed_max), speed_max)
         error = speed_target - self._speed_estimate
         current_target = m.velocity_kp_a_per_rad_s * error + m.velocity_ki_a_per_rad * self._integral
         if abs(current_target) < limit or current_target * error < 0.0:
             self._integral += error * dt  # conditional integration: no wind-up at the limit
-        current_target = float(np.clip(current_target, -limit, limit))
+        current_target = min(max(current_target, -limit), limit)
         # current loop (first-order), then the rotor against motor friction and the screw
-        self._current += (current_target - self._current) * (1.0 - math.exp(-dt / m.current_time_constant_s))
+        self._current += (current_target - self._current) * self._current_factor
         if limit == 0.0:
             self._current = 0.0  # unpowered: the bridge is off
         tau_motor = m.torque_constant_nm_per_a * self._current
@@ -238,9 +241,8 @@ class MotorDriver:
         counts = self._counts()
         raw_speed = (counts - self._last_counts) * 2.0 * math.pi / m.encoder_counts_per_rev / dt
         self._last_counts = counts
-        self._speed_estimate += (raw_speed - self._speed_estimate) * (1.0 - math.exp(-dt / m.velocity_filter_s))
+        self._speed_estimate += (raw_speed - self._speed_estimate) * self._speed_factor
         measured = self._current
         if self._noise:
-            sigma = m.noise.sigma0_a + m.noise.sigma_per_a * abs(self._current)
-            measured += float(self._rng.normal(0.0, sigma))
+            measured += self._noise_draws.draw(m.noise.sigma0_a + m.noise.sigma_per_a * abs(self._current))
         self._measured_current = round(measured / m.noise.resolution_a) * m.noise.resolution_a

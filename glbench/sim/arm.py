@@ -81,6 +81,7 @@ class ArmSim:
                 pb.setCollisionFilterPair(world.table_id, self.body, -1, link, 0, physicsClientId=c)
         self.max_force = [pb.getJointInfo(self.body, j, physicsClientId=c)[10] for j in self.arm_joints]
         self._target = self._check(q0)
+        self._target_sent = False
         for j, value in zip(self.arm_joints, self._target, strict=True):
             pb.resetJointState(self.body, j, float(value), physicsClientId=c)
             # the arm's joints do not yield: set velocities past PyBullet's 100 rad/s clamp
@@ -148,6 +149,7 @@ class ArmSim:
     def command(self, q: Sequence[float] | NDArray[np.float64]) -> None:
         """Set the arm's joint set-points [rad] (held until changed)."""
         self._target = self._check(q)
+        self._target_sent = False
 
     @property
     def target(self) -> NDArray[np.float64]:
@@ -155,16 +157,20 @@ class ArmSim:
         return self._target.copy()
 
     def before_step(self) -> None:
-        """Drive the arm's joints towards their set-points."""
-        pb.setJointMotorControlArray(
-            self.body,
-            self.arm_joints,
-            pb.POSITION_CONTROL,
-            targetPositions=[float(x) for x in self._target],
-            positionGains=[ARM_SERVO_GAIN] * len(self.arm_joints),
-            forces=self.max_force,
-            physicsClientId=self.world.client,
-        )
+        """Drive the arm's joints towards their set-points: PyBullet's position motors
+        keep a set-point until it is changed, so it is sent when it changes.
+        """
+        if not self._target_sent:
+            pb.setJointMotorControlArray(
+                self.body,
+                self.arm_joints,
+                pb.POSITION_CONTROL,
+                targetPositions=[float(x) for x in self._target],
+                positionGains=[ARM_SERVO_GAIN] * len(self.arm_joints),
+                forces=self.max_force,
+                physicsClientId=self.world.client,
+            )
+            self._target_sent = True
 
     def joint_positions(self) -> NDArray[np.float64]:
         """The arm's measured joint angles [rad]."""

@@ -32,7 +32,7 @@ from glbench.sim.gl_robot import (
     Pose,
 )
 from glbench.sim.rig import Actor
-from glbench.sim.truth import NO_CONTACT, TruthSample, contact_on, object_pose
+from glbench.sim.truth import NO_CONTACT, TruthSample, contact_on, finger_normals_n, object_pose
 from glbench.sim.world import World, name_maps
 
 __all__ = ["BaselineGripper", "BaselineRig", "BaselineSpec", "SlideJaw"]
@@ -361,6 +361,15 @@ class BaselineRig:
         }
         return TruthSample(self.world.t, {}, contacts, object_pose(c, self.obj), 0.0)
 
+    def finger_normals_n(self) -> list[float]:
+        """Each finger's pad's normal force on the object now [N] (ground truth, right
+        first; 0 without an object): :meth:`truth`'s ``total_normal_n`` per finger.
+        """
+        if self.obj is None:
+            return [0.0] * len(FINGERS)
+        links = [[link] for link in self.gripper.pad_links]
+        return finger_normals_n(self.world.client, self.gripper.body, links, self.obj)
+
     def pad_normal_n(self) -> list[float]:
         """Each pad's total normal force on the object [N] (ground truth, right first)."""
-        return [contacts["pad"].normal_n for contacts in self.truth().contacts.values()]
+        return self.finger_normals_n()

@@ -60,6 +60,11 @@ small patch less. Without it the hammer, the adjustable wrench and the 25 kg dum
 turned in the grip (31°, 77°, 38°); with it they turn 1.4°, 0.2°, 4.7°."""
 
 
+_SPRING_JOINTS = ("intermediate", "rocker", "parallelogram_bar", "proximal", "distal")
+"""The joints a finger's springs act on at fidelity ``linkage``, in the order
+:meth:`GLRobotLinkage.before_step` computes their torques."""
+
+
 @dataclass(frozen=True)
 class _Loop:
     name: str
@@ -117,7 +122,14 @@ class GLRobotBody:
         self.joint, links = name_maps(self.body, c)
         self.link.update(links)
         self._configure_dynamics()
-        self.commanded_torques_nm: dict[str, float] = {}
+        self._torques: list[tuple[str, float]] = []  # (joint, torque) of the last before_step
+
+    @property
+    def commanded_torques_nm(self) -> dict[str, float]:
+        """Joint → the torque [N·m] the last :meth:`before_step` commanded (PyBullet reads
+        TORQUE_CONTROL back as 0, so they are kept here).
+        """
+        return dict(self._torques)
 
     def initial_theta(self, theta: tuple[float, float, float] | None) -> tuple[float, float, float]:
         """``theta``, or by default fully open in parallel mode."""
@@ -150,6 +162,10 @@ class GLRobotBody:
 
     def phalanx_angles(self, finger: str) -> tuple[float, float, float]:
         """(θ1, θ2, θ3) of ``finger`` [rad], in the model's coordinates."""
+        raise NotImplementedError
+
+    def finger_angles(self) -> dict[str, tuple[float, float, float]]:
+        """Finger → (θ1, θ2, θ3) [rad], in the model's coordinates."""
         raise NotImplementedError
 
     def loop_drift_m(self) -> float:
@@ -233,6 +249,9 @@ class GLRobotLinkage(GLRobotBody):
         self.loops = [self._close_loop(loop) for loop in sidecar["loops"]]
         self._nut_target_m = self.nut_start_m
         self._nut_speed_m_s = 0.0
+        self._phalanx_joints = [self.joint[f"{f}_{n}_joint"] for f in FINGERS for n in PHALANX_NAMES]
+        self._spring_joint_names = [f"{f}_{n}_joint" for f in FINGERS for n in _SPRING_JOINTS]
+        self._spring_joints = [self.joint[name] for name in self._spring_joint_names]
         world.add_check(self._check_loops)
         self._check_every = max(1, round(0.01 / world.settings.timestep_s))  # loop check at 100 Hz
 
@@ -295,11 +314,10 @@ class GLRobotLinkage(GLRobotBody):
         )
         p = self.params
         k = p.spring_stiffness_nm_per_rad
-        torques: dict[str, float] = {}
-        for f in FINGERS:
-            (t1, w1), (phi2, w2), (t3, _) = (
-                pb.getJointState(self.body, self.joint[f"{f}_{n}_joint"], physicsClientId=c)[:2] for n in PHALANX_NAMES
-            )
+        states = pb.getJointStates(self.body, self._phalanx_joints, physicsClientId=c)
+        torques: list[float] = []
+        for i in range(len(FINGERS)):
+            (t1, w1), (phi2, w2), (t3, _) = (state[:2] for state in states[3 * i : 3 * i + 3])
             t2, w_rel = phi2 - t1, w2 - w1
             tau2 = -k * (t2 - p.theta2_free_rad)  # Eq. 32's −K2 Δθ2, preload included
             # θ2 ∈ [θ2min, θ2max] is not a tree joint: a stiff, damped penalty stop
@@ -314,22 +332,23 @@ class GLRobotLinkage(GLRobotBody):
             tau3 = -k * (t3 - p.theta3_free_rad)
             # τ2 acts between proximal and intermediate; in the tree (palm → bar → rocker →
             # intermediate, palm → proximal) that is +τ2 on the intermediate, rocker and
-            # bar joints and −τ2 on the proximal joint (the rocker and bar net nothing).
-            for name, sign in (("intermediate", 1.0), ("rocker", 1.0), ("parallelogram_bar", 1.0), ("proximal", -1.0)):
-                torques[f"{f}_{name}_joint"] = sign * tau2
-            torques[f"{f}_distal_joint"] = tau3
-        for name, tau in torques.items():
-            pb.setJointMotorControl2(self.body, self.joint[name], pb.TORQUE_CONTROL, force=tau, physicsClientId=c)
-        self.commanded_torques_nm = torques  # the read-back of TORQUE_CONTROL is 0: log them
+            # bar joints and −τ2 on the proximal joint (the rocker and bar net nothing):
+            # the order of _SPRING_JOINTS
+            torques += (tau2, tau2, tau2, -tau2, tau3)
+        pb.setJointMotorControlArray(
+            self.body, self._spring_joints, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c
+        )
+        self._torques = list(zip(self._spring_joint_names, torques, strict=True))
 
     # --- state (ground truth: for scoring only) ------------------------------------
     def phalanx_angles(self, finger: str) -> tuple[float, float, float]:
         """(θ1, θ2, θ3) of ``finger`` ("r" or "l") [rad], in the model's coordinates."""
-        t1, phi2, t3 = (
-            pb.getJointState(self.body, self.joint[f"{finger}_{n}_joint"], physicsClientId=self._c)[0]
-            for n in PHALANX_NAMES
-        )
-        return float(t1), float(phi2 - t1), float(t3)
+        return self.finger_angles()[finger]
+
+    def finger_angles(self) -> dict[str, tuple[float, float, float]]:
+        """Finger → (θ1, θ2, θ3) [rad], from one joint-state query."""
+        q = [state[0] for state in pb.getJointStates(self.body, self._phalanx_joints, physicsClientId=self._c)]
+        return {f: (q[3 * i], q[3 * i + 1] - q[3 * i], q[3 * i + 2]) for i, f in enumerate(FINGERS)}
 
     def loop_drift_m(self) -> float:
         """The largest gap [m] between the two pivots of any loop constraint."""

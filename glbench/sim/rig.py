@@ -15,10 +15,12 @@ from collections import deque
 from collections.abc import Sequence
 from typing import Protocol
 
+from glbench.description.gl_robot import FINGERS
 from glbench.driver import DriverCommand, DriverReading, MotorDriver
 from glbench.errors import InvalidSimulation
+from glbench.mechanism.params import PHALANX_NAMES
 from glbench.sim.gl_robot import GLRobotBody
-from glbench.sim.truth import TruthSample, sample_truth
+from glbench.sim.truth import TruthSample, finger_normals_n, sample_truth
 from glbench.sim.world import World
 
 __all__ = [
@@ -172,6 +174,16 @@ class GripperRig:
     def truth(self) -> TruthSample:
         """Ground truth now (scoring only)."""
         return sample_truth(self.robot, self.obj)
+
+    def finger_normals_n(self) -> list[float]:
+        """Each finger's total normal force on the object now [N] (ground truth, scoring
+        only; 0 without an object): :meth:`truth`'s ``total_normal_n`` per finger, at a
+        fraction of its cost.
+        """
+        if self.obj is None:
+            return [0.0] * len(FINGERS)
+        links = [[self.robot.link[f"{f}_{p}"] for p in PHALANX_NAMES] for f in FINGERS]
+        return finger_normals_n(self.world.client, self.robot.body, links, self.obj)
 
     def run(self, command: DriverCommand, duration_s: float) -> DriverReading:
         """Hold ``command`` for ``duration_s``; returns the last reading."""

@@ -21,7 +21,7 @@ from glbench.description.gl_robot import ASSET_DIR, FINGERS, SERIAL_URDF_NAME
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.kinematics import crank_angle, nut_position
 from glbench.mechanism.params import PHALANX_NAMES
-from glbench.mechanism.scalar import crank_and_transmission, nut_ratio
+from glbench.mechanism.scalar import LinearTable, scalar_linkage
 from glbench.mechanism.workspace import crank_travel
 from glbench.sim.gl_robot import GLRobotBody, Pose
 from glbench.sim.world import World
@@ -51,10 +51,15 @@ class GLRobotTransmission(GLRobotBody):
                 pb.resetJointState(self.body, self.joint[f"{f}_{name}_joint"], value, physicsClientId=c)
         # the slider-crank inverted by table: nut position → crank angle (monotonic)
         ta_lo, ta_hi = crank_travel(params)
-        self._ta_grid = np.linspace(ta_lo - 0.05, ta_hi + 0.05, 4001)
-        self._s_grid = nut_position(params, self._ta_grid)
-        if not np.all(np.diff(self._s_grid) > 0):
+        ta_grid = np.linspace(ta_lo - 0.05, ta_hi + 0.05, 4001)
+        s_grid = nut_position(params, ta_grid)
+        if not np.all(np.diff(s_grid) > 0):
             raise ValueError("nut position is not monotonic in the crank angle")
+        self._crank_of_nut = LinearTable(s_grid.tolist(), ta_grid.tolist())
+        self._linkage = scalar_linkage(params)
+        # the phalanx joints, finger by finger, for one joint-state query per step
+        self._joint_names = [f"{f}_{n}_joint" for f in FINGERS for n in PHALANX_NAMES]
+        self._joints = [self.joint[name] for name in self._joint_names]
         self.nut_start_m = float(nut_position(params, crank_angle(params, *theta)))
         self._nut_target_m = self.nut_start_m
         self._nut_speed_m_s = 0.0
@@ -79,16 +84,16 @@ class GLRobotTransmission(GLRobotBody):
         c = self._c
         p = self.params
         s = self.world.settings
-        ta_cmd = float(np.interp(self._nut_target_m, self._s_grid, self._ta_grid))
-        ta_dot_cmd = self._nut_speed_m_s / nut_ratio(p, ta_cmd)
+        ta_cmd = self._crank_of_nut(self._nut_target_m)
+        linkage = self._linkage
+        ta_dot_cmd = self._nut_speed_m_s / linkage.nut_ratio(ta_cmd)
         k = p.spring_stiffness_nm_per_rad
-        torques: dict[str, float] = {}
+        states = pb.getJointStates(self.body, self._joints, physicsClientId=c)
+        torques: list[float] = []
         force = 0.0
-        for f in FINGERS:
-            (t1, w1), (t2, w2), (t3, w3) = (
-                pb.getJointState(self.body, self.joint[f"{f}_{n}_joint"], physicsClientId=c)[:2] for n in PHALANX_NAMES
-            )
-            ta, x1, x2, x3 = crank_and_transmission(p, t1, t2, t3)  # θa(q) and T's first row
+        for i, f in enumerate(FINGERS):
+            (t1, w1), (t2, w2), (t3, w3) = (state[:2] for state in states[3 * i : 3 * i + 3])
+            ta, x1, x2, x3 = linkage.crank_and_transmission(t1, t2, t3)  # θa(q) and T's first row
             ta_dot = x1 * w1 + x2 * w2 + x3 * w3
             tau_a = s.drive_stiffness_nm_per_rad * (ta_cmd - ta) + s.drive_damping_nm_s_per_rad * (ta_dot_cmd - ta_dot)
             tau = [x1 * tau_a, x2 * tau_a - k * (t2 - p.theta2_free_rad), x3 * tau_a - k * (t3 - p.theta3_free_rad)]
@@ -100,22 +105,21 @@ class GLRobotTransmission(GLRobotBody):
                 lam = max(lam, 0.0)
                 tau[0] += lam
                 tau[1] += lam
-            for name, value in zip(PHALANX_NAMES, tau, strict=True):
-                torques[f"{f}_{name}_joint"] = value
-            force += tau_a / nut_ratio(p, ta)
+            torques += tau
+            force += tau_a / linkage.nut_ratio(ta)
             self._theta_a[f] = ta
-        for name, value in torques.items():
-            pb.setJointMotorControl2(self.body, self.joint[name], pb.TORQUE_CONTROL, force=value, physicsClientId=c)
-        self.commanded_torques_nm = torques
+        pb.setJointMotorControlArray(self.body, self._joints, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c)
+        self._torques = list(zip(self._joint_names, torques, strict=True))
         self._nut_force_n = force
 
     def phalanx_angles(self, finger: str) -> tuple[float, float, float]:
         """(θ1, θ2, θ3) of ``finger`` [rad]."""
-        t = [
-            pb.getJointState(self.body, self.joint[f"{finger}_{n}_joint"], physicsClientId=self._c)[0]
-            for n in PHALANX_NAMES
-        ]
-        return float(t[0]), float(t[1]), float(t[2])
+        return self.finger_angles()[finger]
+
+    def finger_angles(self) -> dict[str, tuple[float, float, float]]:
+        """Finger → (θ1, θ2, θ3) [rad], from one joint-state query."""
+        t = [state[0] for state in pb.getJointStates(self.body, self._joints, physicsClientId=self._c)]
+        return {f: (t[3 * i], t[3 * i + 1], t[3 * i + 2]) for i, f in enumerate(FINGERS)}
 
     def loop_drift_m(self) -> float:
         """No loops at this fidelity."""

@@ -7,16 +7,27 @@ the grasp mode (which phalanges touch); the object's pose.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
-import numpy as np
 import pybullet as pb
 
 from glbench.description.gl_robot import FINGERS
 from glbench.mechanism.params import PHALANX_NAMES, GraspMode
 from glbench.sim.gl_robot import GLRobotBody, Pose
 
-__all__ = ["NO_CONTACT", "PhalanxContact", "TruthSample", "contact_on", "object_pose", "sample_truth"]
+__all__ = [
+    "NO_CONTACT",
+    "PhalanxContact",
+    "TruthSample",
+    "contact_on",
+    "contacts_on",
+    "finger_normals_n",
+    "object_pose",
+    "sample_truth",
+]
 
 
 @dataclass(frozen=True)
@@ -81,12 +92,40 @@ NO_CONTACT = PhalanxContact(0.0, 0.0, (0.0, 0.0, 0.0), (float("nan"),) * 3)
 
 
 def contact_on(client: int, body: int, link: int, obj: int) -> PhalanxContact:
-    """Link ``link`` of ``body`` against body ``obj``, summed over its contact points
-    (plain floats: this runs for every phalanx at every tick a protocol observes, and
-    numpy on three-vectors cost 40 µs a call; the sums are the same operations in the
-    same order).
+    """Link ``link`` of ``body`` against body ``obj``, summed over its contact points."""
+    return _summed(pb.getContactPoints(bodyA=body, bodyB=obj, linkIndexA=link, physicsClientId=client))
+
+
+def contacts_on(client: int, body: int, links: Sequence[int], obj: int) -> list[PhalanxContact]:
+    """Each of ``body``'s ``links`` against body ``obj``, from one contact query (the
+    points of each link in the engine's order, as :func:`contact_on` sums them).
     """
-    points = pb.getContactPoints(bodyA=body, bodyB=obj, linkIndexA=link, physicsClientId=client)
+    by_link: dict[int, list[tuple[Any, ...]]] = {link: [] for link in links}
+    for cp in pb.getContactPoints(bodyA=body, bodyB=obj, physicsClientId=client):
+        points = by_link.get(cp[3])
+        if points is not None:
+            points.append(cp)
+    return [_summed(by_link[link]) for link in links]
+
+
+def finger_normals_n(client: int, body: int, finger_links: Sequence[Sequence[int]], obj: int) -> list[float]:
+    """Each finger's total normal force [N] on body ``obj`` (ground truth), a finger
+    being ``body``'s links in ``finger_links``: from one contact query, the same sums
+    as :meth:`TruthSample.total_normal_n` of a full sample (for a protocol that watches
+    the grip force at every tick and needs nothing else).
+    """
+    by_link = {link: 0.0 for links in finger_links for link in links}
+    for cp in pb.getContactPoints(bodyA=body, bodyB=obj, physicsClientId=client):
+        link = cp[3]
+        if link in by_link:
+            by_link[link] += float(cp[9])
+    return [float(sum(by_link[link] for link in links)) for links in finger_links]
+
+
+def _summed(points: Sequence[tuple[Any, ...]]) -> PhalanxContact:
+    # plain floats: this runs for every phalanx at every tick a protocol observes, and
+    # numpy on three-vectors cost 40 µs a call; math.sqrt of the squares is bit for bit
+    # numpy's norm of a three-vector (tests/test_truth.py)
     if not points:
         return NO_CONTACT
     normal = 0.0
@@ -110,7 +149,7 @@ def contact_on(client: int, body: int, link: int, obj: int) -> PhalanxContact:
         wy += fn * py
         wz += fn * pz
     point = (wx / normal, wy / normal, wz / normal) if normal > 0.0 else (float("nan"),) * 3
-    friction = float(np.linalg.norm(np.array([rx, ry, rz])))
+    friction = math.sqrt(rx * rx + ry * ry + rz * rz)
     return PhalanxContact(normal, friction, (fx, fy, fz), point)
 
 
@@ -125,12 +164,10 @@ def object_pose(client: int, obj: int | None) -> Pose | None:
 def sample_truth(robot: GLRobotBody, obj: int | None) -> TruthSample:
     """Read the ground truth of ``robot`` grasping body ``obj`` (or nothing)."""
     c = robot.world.client
-    theta = {f: robot.phalanx_angles(f) for f in FINGERS}
-    contacts = {
-        f: {
-            p: (contact_on(c, robot.body, robot.link[f"{f}_{p}"], obj) if obj is not None else NO_CONTACT)
-            for p in PHALANX_NAMES
-        }
-        for f in FINGERS
-    }
-    return TruthSample(robot.world.t, theta, contacts, object_pose(c, obj), robot.nut_position_m())
+    if obj is None:
+        contacts = {f: dict.fromkeys(PHALANX_NAMES, NO_CONTACT) for f in FINGERS}
+    else:
+        links = [robot.link[f"{f}_{p}"] for f in FINGERS for p in PHALANX_NAMES]
+        summed = iter(contacts_on(c, robot.body, links, obj))
+        contacts = {f: {p: next(summed) for p in PHALANX_NAMES} for f in FINGERS}
+    return TruthSample(robot.world.t, robot.finger_angles(), contacts, object_pose(c, obj), robot.nut_position_m())

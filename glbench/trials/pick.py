@@ -423,7 +423,7 @@ class _SqueezePeak:
         self._window: deque[float] = deque(maxlen=max(1, round(SQUEEZE_WINDOW_S / rig.world.settings.timestep_s)))
 
     def observe(self, reading: DriverReading) -> None:
-        self._window.append(squeeze_n(self.rig.truth()))
+        self._window.append(max(self.rig.finger_normals_n()))
         self.peak_n = max(self.peak_n, sum(self._window) / self._window.maxlen)  # type: ignore[operator]
 
 
@@ -499,6 +499,10 @@ class PickRig(Rig, Protocol):
 
     def truth(self) -> TruthSample:
         """Ground truth now."""
+        ...
+
+    def finger_normals_n(self) -> list[float]:
+        """Each finger's total normal force on the object now [N] (ground truth)."""
         ...
 
 
