@@ -18,6 +18,7 @@ z along the approach; see :mod:`glbench.mechanism.workspace`).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -77,7 +78,7 @@ class Shape(Protocol):
 
 def _closest_on_segment(point: Array, start: Array, end: Array) -> Array:
     d = end - start
-    t = float(np.clip(np.dot(point - start, d) / np.dot(d, d), 0.0, 1.0))
+    t = min(max(float(np.dot(point - start, d) / np.dot(d, d)), 0.0), 1.0)  # min/max: a scalar np.clip is 5 µs
     return np.asarray(start + t * d)
 
 
@@ -224,10 +225,26 @@ class ClosingResult:
 Path = Callable[[float], tuple[float, float, float]]
 
 
+@functools.lru_cache(maxsize=4096)
+def _faces(params: GLRobotParams, q: tuple[float, float, float]) -> PadFaces:
+    # the pad faces of a pose, kept: a march along a finger's path meets the same poses
+    # for every object (the graded cylinders' radius search evaluates each 20 times)
+    faces = pad_faces(params, *q)
+    for array in (faces.start, faces.end, faces.joint, faces.direction, faces.normal, faces.length):
+        array.flags.writeable = False
+    return faces
+
+
+@functools.lru_cache(maxsize=4096)
+def _parallel_pose(params: GLRobotParams, theta1: float) -> tuple[float, float, float]:
+    t2, t3 = parallel_joints(params, theta1)
+    return theta1, float(t2), float(t3)
+
+
 def _distances(
     params: GLRobotParams, shape: Shape, q: tuple[float, float, float], phalanges: tuple[int, ...]
 ) -> tuple[dict[int, tuple[float, Array]], PadFaces]:
-    faces = pad_faces(params, *q)
+    faces = _faces(params, q)
     out: dict[int, tuple[float, Array]] = {}
     for i in phalanges:
         out[i] = shape.face_distance(faces.start[i - 1], faces.end[i - 1])
@@ -375,8 +392,7 @@ def _parallel_phase(
         raise ParameterError("theta1_start_rad", f"must lie in the parallel range [{lo:.6g}, {hi:.6g}] rad")
 
     def parallel(s: float) -> tuple[float, float, float]:
-        t2, t3 = parallel_joints(params, s)
-        return s, float(t2), float(t3)
+        return _parallel_pose(params, s)
 
     d0, _ = _distances(params, sh, parallel(start), (1, 2, 3))
     if min(v[0] for v in d0.values()) <= 0.0:

@@ -26,6 +26,7 @@ __all__ = [
     "HELD_OUT_DEG",
     "FamilyMember",
     "family",
+    "family_names",
     "radius_for_switch",
     "render_family_spec",
 ]
@@ -91,13 +92,22 @@ def radius_for_switch(theta1_deg: float, params: GLRobotParams = DEFAULT_PARAMS)
     return r, hit[1]
 
 
+def _name(theta1_deg: int) -> str:
+    return f"cylinder_switch_{theta1_deg}deg"
+
+
+def family_names() -> tuple[str, ...]:
+    """The graded cylinders' object names, training family first (no model work)."""
+    return tuple(_name(deg) for deg in (*FAMILY_DEG, *HELD_OUT_DEG))
+
+
 def family(params: GLRobotParams = DEFAULT_PARAMS) -> tuple[FamilyMember, ...]:
     """The 16 training cylinders and the 15 held-out ones."""
     out = []
     for category, angles in (("family", FAMILY_DEG), ("held_out", HELD_OUT_DEG)):
         for deg in angles:
             r, s = radius_for_switch(deg, params)
-            out.append(FamilyMember(f"cylinder_switch_{deg}deg", category, deg, round(r, 6), s))
+            out.append(FamilyMember(_name(deg), category, deg, round(r, 6), s))
     return tuple(out)
 
 

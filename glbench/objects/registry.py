@@ -17,7 +17,7 @@ from glbench.errors import AssetError
 from glbench.io import write_atomic
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.objects.build import BuiltObject, build, render_object, urdf_name
-from glbench.objects.family import family, render_family_spec
+from glbench.objects.family import family, family_names, render_family_spec
 from glbench.objects.spec import SPEC_NAME, ObjectSpec, ObjectSpecError, load_spec, parse_spec
 
 __all__ = [
@@ -94,13 +94,16 @@ def render_objects(objects_dir: Path = OBJECTS_DIR, params: GLRobotParams = DEFA
     """
     files: dict[Path, bytes] = {}
     specs: dict[str, ObjectSpec] = {}
+    # the hand-written specs first: a bad one is refused before the family's minutes of
+    # model work (the family's folders hold generated specs, rewritten below)
+    members = set(family_names())
+    for folder in sorted(p for p in objects_dir.iterdir() if p.is_dir()):
+        if folder.name not in members and (folder / SPEC_NAME).is_file():
+            specs[folder.name] = load_spec(folder)
     generated = _family_specs(objects_dir, params)
     for path, text in generated.items():
         files[path] = text.encode()
         specs[path.parent.name] = parse_spec(path.parent.name, tomllib.loads(text), path.parent)
-    for folder in sorted(p for p in objects_dir.iterdir() if p.is_dir()):
-        if folder.name not in specs and (folder / SPEC_NAME).is_file():
-            specs[folder.name] = load_spec(folder)
     for name in sorted(specs):
         for rel, data in render_object(build(specs[name], objects_dir)).items():
             files[objects_dir / name / rel] = data

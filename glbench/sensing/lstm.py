@@ -102,7 +102,8 @@ class LSTMStreamer:
         x = (np.array(features) - self.mean) / self.std
         z = self.w_ih @ x + self.w_hh @ self.h + self.bias
         n = self.hidden
-        i, f, g, o = _sigmoid(z[:n]), _sigmoid(z[n : 2 * n]), np.tanh(z[2 * n : 3 * n]), _sigmoid(z[3 * n :])
+        gates = _sigmoid(z)  # elementwise: the input, forget and output gates' slices of it
+        i, f, g, o = gates[:n], gates[n : 2 * n], np.tanh(z[2 * n : 3 * n]), gates[3 * n :]
         self.c = f * self.c + i * g
         self.h = o * np.tanh(self.c)
         return float(self.w_out @ self.h + self.b_out)

@@ -26,6 +26,7 @@ from glbench.driver.motor import DEFAULT_MOTOR, MotorParams
 from glbench.driver.types import DriverReading
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.kinematics import parallel_nut_position
+from glbench.mechanism.scalar import LinearTable
 from glbench.mechanism.validation import parallel_theta1_range
 from glbench.sensing.base import Estimate, GraspSetup
 from glbench.sensing.filters import CurrentPipeline
@@ -51,6 +52,7 @@ class ParallelPath:
         self._theta1 = np.linspace(lo, hi, samples)
         self._nut = np.asarray(parallel_nut_position(params, self._theta1))
         self._s0 = float(np.interp(start_theta1_rad, self._theta1, self._nut))
+        self._theta1_of_nut = LinearTable(self._nut.tolist(), self._theta1.tolist())  # numpy.interp's bits, per tick
 
     def nut_m(self, encoder_rad: float) -> float:
         """The nut's position [m] at a motor angle from the encoder's zero."""
@@ -58,7 +60,7 @@ class ParallelPath:
 
     def theta1(self, encoder_rad: float) -> float:
         """θ1 [rad] at a motor angle from the encoder's zero (closing positive)."""
-        return float(np.interp(self.nut_m(encoder_rad), self._nut, self._theta1))
+        return self._theta1_of_nut(self.nut_m(encoder_rad))
 
 
 class CurrentStatistics:

@@ -953,7 +953,7 @@ def run_pick(
 
         def settled(_: int) -> bool:  # touching and still for 0.3 s
             nonlocal quiet
-            touching = rig.truth().total_normal_n() > 0.0
+            touching = any(n > 0.0 for n in rig.finger_normals_n())
             quiet = quiet + 1 if (touching and abs(loop.reading.velocity_rad_s) < 1.0) else 0
             return quiet * dt > 0.3
 
