@@ -222,6 +222,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from glbench.bench.runner import expand, run_suite
     from glbench.bench.spec import resolve
 
+    if args.address is not None and args.backend != "ray":
+        raise ParameterError("--address", "names a Ray cluster: give it with --backend ray")
     suite = resolve(args.name)
     if args.entries:
         import dataclasses
@@ -234,7 +236,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
         f"{suite.name}: {len(suite.tasks)} task(s) × {len(suite.entry_names)} entries, {len(trials)} trials, "
         f"seed {args.seed}, {args.fidelity} fidelity"
     )
-    path = run_suite(suite, args.out, seed=args.seed, workers=args.workers, fidelity=args.fidelity)
+    path = run_suite(
+        suite,
+        args.out,
+        seed=args.seed,
+        workers=args.workers,
+        fidelity=args.fidelity,
+        backend_name=args.backend,
+        address=args.address,
+    )
     report = load_report(path)
     for agg in report["aggregates"]:
         figs = ", ".join(
@@ -505,7 +515,24 @@ def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
     """The options of a suite run (``run`` and ``bench``)."""
     _add_plugin_option(parser)
     parser.add_argument("--out", default=default_out, help="output folder (resumed if it holds this run)")
-    parser.add_argument("--workers", type=_positive_int, default=None, help="worker processes (default: all cores)")
+    parser.add_argument(
+        "--workers",
+        type=_positive_int,
+        default=None,
+        help="trials at once (default: all cores; with --backend ray, the cluster's CPUs)",
+    )
+    parser.add_argument(
+        "--backend",
+        choices=("local", "ray"),
+        default="local",
+        help="where the trials run: local processes (default) or Ray tasks (README: Running on a cluster)",
+    )
+    parser.add_argument(
+        "--address",
+        default=None,
+        metavar="HOST:PORT",
+        help="with --backend ray: the Ray cluster to join (`auto` on one of its nodes); default: start Ray here",
+    )
     parser.add_argument("--seed", type=int, default=0, help="the suite seed; each trial's seed derives from it")
     parser.add_argument(
         "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"

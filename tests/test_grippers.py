@@ -127,7 +127,7 @@ def test_a_registered_gripper_runs_through_every_kind(throwaway):
 
 
 def test_the_runner_schedules_by_the_gripper_spec(throwaway):
-    from glbench.bench.runner import _cost
+    from glbench.bench.runner import trial_cost
 
     class _Task:
         kind = "squeeze"
@@ -135,6 +135,6 @@ def test_the_runner_schedules_by_the_gripper_spec(throwaway):
     def trial(entry):
         return type("T", (), {"task": _Task, "entry": entry})()
 
-    assert _cost(trial(f"{NAME}/oracle/force-feedback")) == pytest.approx(
-        0.5 * _cost(trial("gl-robot/oracle/force-feedback"))
+    assert trial_cost(trial(f"{NAME}/oracle/force-feedback")) == pytest.approx(
+        0.5 * trial_cost(trial("gl-robot/oracle/force-feedback"))
     )

@@ -1,5 +1,6 @@
-"""The trial runner: a suite expanded into trials, run in a pool of local processes,
-logged one JSON line per finished trial, resumable, and summarised in a report.
+"""The trial runner: a suite expanded into trials, run on a backend (a pool of local
+processes or Ray tasks: :mod:`glbench.bench.backends`), logged one JSON line per
+finished trial, resumable, and summarised in a report.
 
 Identity and seeds. A trial is (task, task version, entry, parameter point, repeat);
 its id is a hash of that identity, and its seed is derived from the suite seed and the
@@ -18,21 +19,20 @@ from __future__ import annotations
 
 import hashlib
 import json
-import multiprocessing as mp
 import os
 import sys
 import time
-from collections.abc import Iterable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
 
+from glbench.bench.backends import BackendOptions, backend
 from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
-from glbench.bench.spec import SuiteSpec, TaskSpec
+from glbench.bench.spec import SuiteSpec
+from glbench.bench.trial import COST, Trial, run_trial, trial_cost
 from glbench.errors import GLBenchError, ParameterError
 
-__all__ = ["LOG_NAME", "RUN_NAME", "Trial", "expand", "run_suite", "run_trial", "trial_seed"]
+__all__ = ["COST", "LOG_NAME", "RUN_NAME", "Trial", "expand", "run_suite", "run_trial", "trial_cost", "trial_seed"]
 
 LOG_NAME = "trials.jsonl"
 RUN_NAME = "run.json"
@@ -40,18 +40,6 @@ RUN_NAME = "run.json"
 
 class RunError(GLBenchError):
     """An output folder that holds another run, or an unreadable log."""
-
-
-@dataclass(frozen=True)
-class Trial:
-    """One trial: its identity, id and seed."""
-
-    task: TaskSpec
-    entry: str
-    point: dict[str, Any]
-    repeat: int
-    trial_id: str
-    seed: int
 
 
 def _canonical(obj: Any) -> str:
@@ -93,38 +81,6 @@ def expand(suite: SuiteSpec, seed: int, fidelity: str = "transmission") -> list[
                     tid = _hash16({**identity, "seed": trial_seed_, "fidelity": fidelity})
                     trials.append(Trial(task, entry_name, point, repeat, tid, trial_seed_))
     return trials
-
-
-def run_trial(trial: Trial, fidelity: str = "transmission") -> dict[str, Any]:
-    """Run one trial at ``fidelity``: its log record (what ``trials.jsonl`` holds). Any
-    exception becomes the trial's recorded error.
-    """
-    start = time.perf_counter()
-    outcome: str  # a kind's Outcome, or "error"
-    try:
-        entry = parse_entry(trial.entry)
-        result = KINDS[trial.task.kind].run(trial.task.params, trial.point, trial.seed, fidelity, entry)
-        outcome, figures, error = result.outcome, result.figures, None
-    except Exception as exc:  # a trial that raises is recorded, and the run goes on
-        outcome, figures, error = "error", {}, f"{type(exc).__name__}: {exc}"
-    return {
-        "trial_id": trial.trial_id,
-        "task": trial.task.name,
-        "task_version": trial.task.version,
-        "entry": trial.entry,
-        "point": trial.point,
-        "repeat": trial.repeat,
-        "seed": trial.seed,
-        "outcome": outcome,
-        "figures": figures,
-        "error": error,
-        "wall_s": time.perf_counter() - start,
-    }
-
-
-def _run_one(args: tuple[Trial, str]) -> dict[str, Any]:
-    """:func:`run_trial` in a worker."""
-    return run_trial(*args)
 
 
 def _read_log(path: Path) -> list[dict[str, Any]]:
@@ -182,21 +138,27 @@ def run_suite(
     workers: int | None = None,
     fidelity: str = "transmission",
     progress: TextIO | None = sys.stderr,
+    backend_name: str = "local",
+    address: str | None = None,
 ) -> Path:
     """Run ``suite`` into ``out_dir`` (resuming what is there) and write its report;
-    returns the report's path.
+    returns the report's path. The trials run on backend ``backend_name``
+    (:data:`glbench.bench.backends.BACKENDS`: ``local``, a process pool of ``workers``
+    processes, default all cores; ``ray``, Ray tasks on the cluster at ``address``, or
+    on a Ray instance started for the run, ``workers`` in flight at most); the report is
+    the same for every backend.
 
     Raises:
-        ParameterError: for a bad worker count or fidelity.
+        ParameterError: for a bad worker count, fidelity or backend.
         RunError: if ``out_dir`` holds a different run.
     """
     from glbench.bench.report import build_report, write_report
     from glbench.sim.settings import settings_for
 
     settings_for(fidelity)  # validates the name
-    n_workers = workers if workers is not None else (os.cpu_count() or 1)
-    if isinstance(n_workers, bool) or not isinstance(n_workers, int) or not 1 <= n_workers <= 256:
-        raise ParameterError("workers", f"must be an integer in [1, 256], got {n_workers!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 256):
+        raise ParameterError("workers", f"must be an integer in [1, 256], got {workers!r}")
+    open_backend = backend(backend_name)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     run_info = {
@@ -227,8 +189,14 @@ def run_suite(
     todo = [t for t in trials if t.trial_id not in finished]
     bar = _Progress(len(trials), len(finished), progress) if progress is not None else None
     start = time.perf_counter()
-    with open(log_path, "a") as log:
-        for record in _map(todo, fidelity, n_workers):
+    # longest first (the order trials finish in changes nothing: the report is in id order)
+    todo.sort(key=lambda t: (-trial_cost(t), t.trial_id))
+    from glbench.plugins import loaded_plugins
+
+    options = BackendOptions(fidelity, workers, address, tuple(loaded_plugins()))
+    with open_backend(options) as session, open(log_path, "a") as log:
+        n_workers = session.slots
+        for record in session.map(todo):
             log.write(_canonical(record) + "\n")
             log.flush()
             os.fsync(log.fileno())
@@ -240,39 +208,3 @@ def run_suite(
     path = out / "report.json"
     write_report(path, report)
     return path
-
-
-COST = {
-    "pick-lift": 8.0,
-    "pullout": 4.0,
-    "size-range": 4.0,
-    "max-force": 3.0,
-    "ring": 3.0,
-    "squeeze": 2.0,
-    "mode-switch": 1.5,
-}
-"""Rough wall time of a GL-Robot trial of each kind [s] (a gripper's spec scales it:
-:attr:`glbench.grippers.GripperSpec.cost_factor`): the pool takes the longest first, so
-that no worker idles on the last long trial."""
-
-
-def _cost(trial: Trial) -> float:
-    from glbench.grippers import gripper_spec
-
-    kind = trial.task.kind
-    base = COST[kind] if kind in COST else float(getattr(KINDS[kind], "cost_s", 1.0))
-    return base * gripper_spec(trial.entry.split("/", 1)[0]).cost_factor
-
-
-def _map(todo: list[Trial], fidelity: str, workers: int) -> Iterable[dict[str, Any]]:
-    # longest first (the order trials finish in changes nothing: the report is in id order)
-    jobs = [(t, fidelity) for t in sorted(todo, key=lambda t: (-_cost(t), t.trial_id))]
-    if workers == 1 or len(jobs) <= 1:
-        yield from map(_run_one, jobs)
-        return
-    from glbench.plugins import load_plugins, loaded_plugins
-
-    ctx = mp.get_context("spawn")  # fresh interpreters: no simulator state crosses a fork
-    # each worker imports the plugin modules this process did: their entries run there too
-    with ctx.Pool(min(workers, len(jobs)), initializer=load_plugins, initargs=(loaded_plugins(),)) as pool:
-        yield from pool.imap_unordered(_run_one, jobs, chunksize=1)

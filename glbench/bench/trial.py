@@ -1,0 +1,80 @@
+"""One trial of a suite: what it is (task, entry, point, repeat, its id and seed), how it
+runs (in whichever process a backend puts it) and its rough cost, by which the runner
+orders trials longest first.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+from glbench.bench.entries import parse_entry
+from glbench.bench.kinds import KINDS
+from glbench.bench.spec import TaskSpec
+
+__all__ = ["COST", "Trial", "run_trial", "trial_cost"]
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial: its identity, id and seed."""
+
+    task: TaskSpec
+    entry: str
+    point: dict[str, Any]
+    repeat: int
+    trial_id: str
+    seed: int
+
+
+def run_trial(trial: Trial, fidelity: str = "transmission") -> dict[str, Any]:
+    """Run one trial at ``fidelity``: its log record (what ``trials.jsonl`` holds). Any
+    exception becomes the trial's recorded error.
+    """
+    start = time.perf_counter()
+    outcome: str  # a kind's Outcome, or "error"
+    try:
+        entry = parse_entry(trial.entry)
+        result = KINDS[trial.task.kind].run(trial.task.params, trial.point, trial.seed, fidelity, entry)
+        outcome, figures, error = result.outcome, result.figures, None
+    except Exception as exc:  # a trial that raises is recorded, and the run goes on
+        outcome, figures, error = "error", {}, f"{type(exc).__name__}: {exc}"
+    return {
+        "trial_id": trial.trial_id,
+        "task": trial.task.name,
+        "task_version": trial.task.version,
+        "entry": trial.entry,
+        "point": trial.point,
+        "repeat": trial.repeat,
+        "seed": trial.seed,
+        "outcome": outcome,
+        "figures": figures,
+        "error": error,
+        "wall_s": time.perf_counter() - start,
+    }
+
+
+COST = {
+    "pick-lift": 8.0,
+    "pullout": 4.0,
+    "size-range": 4.0,
+    "max-force": 3.0,
+    "ring": 3.0,
+    "squeeze": 2.0,
+    "mode-switch": 1.5,
+}
+"""Rough wall time of a GL-Robot trial of each kind [s] (a gripper's spec scales it:
+:attr:`glbench.grippers.GripperSpec.cost_factor`): the pool takes the longest first, so
+that no worker idles on the last long trial."""
+
+
+def trial_cost(trial: Trial) -> float:
+    """A trial's rough wall time [s] (:data:`COST` × its gripper's cost factor): the
+    runner's order, longest first.
+    """
+    from glbench.grippers import gripper_spec
+
+    kind = trial.task.kind
+    base = COST[kind] if kind in COST else float(getattr(KINDS[kind], "cost_s", 1.0))
+    return base * gripper_spec(trial.entry.split("/", 1)[0]).cost_factor
