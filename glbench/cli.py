@@ -7,8 +7,11 @@ the CLI prints it as one line on stderr and exits with status 2, writing nothing
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 from glbench import __version__
@@ -17,9 +20,12 @@ from glbench.errors import GLBenchError, ParameterError
 __all__ = ["main"]
 
 EXIT_BAD_INPUT = 2
+EXIT_CLOSED_PIPE = 141
+"""128 + SIGPIPE: what a Unix tool whose reader closed the pipe exits with."""
 
 
 def _cmd_mechanism(args: argparse.Namespace) -> int:
+    _output("--json", args.json)
     from glbench.io import dumps_json, write_atomic
     from glbench.mechanism import DEFAULT_PARAMS
     from glbench.mechanism.envelope import design_report, envelope_failures
@@ -167,6 +173,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
+    _output("--json", args.json)
     from glbench.io import dumps_json, write_atomic
     from glbench.sim.agreement import ENVELOPING_CASES, validation_report
 
@@ -224,13 +231,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     if args.address is not None and args.backend != "ray":
         raise ParameterError("--address", "names a Ray cluster: give it with --backend ray")
+    _output("--out", args.out, folder=True)
     suite = resolve(args.name)
-    if args.entries:
+    if args.entries is not None:
         import dataclasses
 
         from glbench.bench.spec import parse_entries
 
-        suite = dataclasses.replace(suite, entries=parse_entries("--entries", args.entries.split(","), "entry"))
+        names = [e.strip() for e in args.entries.split(",")]
+        if not all(names):
+            raise ParameterError("--entries", f"needs entry names separated by commas, got {args.entries!r}")
+        suite = dataclasses.replace(suite, entries=parse_entries("--entries", names, "entry"))
     trials = expand(suite, args.seed, args.fidelity)
     print(
         f"{suite.name}: {len(suite.tasks)} task(s) × {len(suite.entry_names)} entries, {len(trials)} trials, "
@@ -269,6 +280,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _cmd_leaderboard(args: argparse.Namespace) -> int:
+    _output("--out", args.out, folder=True)
     from pathlib import Path
 
     from glbench.bench.leaderboard import write_leaderboard
@@ -306,6 +318,7 @@ def _cmd_calibrate(args: argparse.Namespace) -> int:
 
 
 def _cmd_sensing_dataset(args: argparse.Namespace) -> int:
+    _output("--out", args.out)
     import time
     from pathlib import Path
 
@@ -340,6 +353,7 @@ def _cmd_sensing_dataset(args: argparse.Namespace) -> int:
 
 
 def _cmd_sensing_train(args: argparse.Namespace) -> int:
+    _output("--out", args.out)
     import json
     import time
     from pathlib import Path
@@ -490,14 +504,60 @@ def _cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
-def _positive_int(text: str) -> int:
+def _int_at_least(lowest: int) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {lowest}, got {text!r}") from None
+        if value < lowest:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {lowest}, got {value}")
+        return value
+
+    return parse
+
+
+_positive_int = _int_at_least(1)
+_non_negative_int = _int_at_least(0)
+"""Counts (workers, sequences, epochs) are ≥ 1; seeds and optional counts ≥ 0."""
+
+
+def _positive_float(text: str) -> float:
     try:
-        value = int(text)
+        value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {value}")
+        raise argparse.ArgumentTypeError(f"must be a number > 0, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
     return value
+
+
+def _output(option: str, path: str | None, *, folder: bool = False) -> None:
+    """Refuse, before any work, an output ``path`` that cannot be written: one under a
+    regular file, in a folder without write permission, or (for a ``folder``) a file, (for
+    a file) a folder.
+
+    Raises:
+        ParameterError: naming ``option`` and the path.
+    """
+    if path is None:
+        return
+    target = Path(path)
+    if target.exists():
+        if folder and not target.is_dir():
+            raise ParameterError(option, f"{target} is a file, not a folder")
+        if not folder and target.is_dir():
+            raise ParameterError(option, f"{target} is a folder, not a file")
+        if not os.access(target if folder else target.parent, os.W_OK):
+            raise ParameterError(option, f"{target} cannot be written (no permission)")
+        return
+    parent = target.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ParameterError(option, f"{target} cannot be created: {parent} is a file")
+    if not os.access(parent, os.W_OK):
+        raise ParameterError(option, f"{target} cannot be created in {parent} (no permission)")
 
 
 def _add_plugin_option(parser: argparse.ArgumentParser) -> None:
@@ -533,7 +593,9 @@ def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
         metavar="HOST:PORT",
         help="with --backend ray: the Ray cluster to join (`auto` on one of its nodes); default: start Ray here",
     )
-    parser.add_argument("--seed", type=int, default=0, help="the suite seed; each trial's seed derives from it")
+    parser.add_argument(
+        "--seed", type=_non_negative_int, default=0, help="the suite seed (>= 0); each trial's seed derives from it"
+    )
     parser.add_argument(
         "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"
     )
@@ -564,7 +626,7 @@ def _build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--speed-rpm", type=float, default=1500.0, help="motor speed while closing [rpm]")
     demo.add_argument("--current-limit-a", type=float, default=4.0, help="driver current limit [A]")
     demo.add_argument("--hold-s", type=float, default=2.0, help="how long to hold the lifted object [s]")
-    demo.add_argument("--seed", type=int, default=0, help="seed of the driver's noise")
+    demo.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the driver's noise (>= 0)")
     demo.add_argument(
         "--fidelity",
         choices=("linkage", "transmission"),
@@ -599,22 +661,28 @@ def _build_parser() -> argparse.ArgumentParser:
     ds = ssub.add_parser("dataset", help="generate a sensing dataset in the simulator (.npz)")
     ds.add_argument("--set", choices=("lstm", "compensation", "test"), default="lstm", help="which set (default lstm)")
     ds.add_argument("--family", choices=("family", "held_out"), default="family", help="the cylinders (default family)")
-    ds.add_argument("--speeds-rpm", type=float, nargs="+", default=None, help="speeds (default: the set's)")
-    ds.add_argument("--per-object", type=int, default=None, help="grasps per object and speed (default: the set's)")
-    ds.add_argument("--blocks", type=int, default=None, help="parallel pinches (default: lstm 400, test 40, else 0)")
-    ds.add_argument("--seed", type=int, default=0, help="seed of the randomisation (default 0)")
-    ds.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    ds.add_argument(
+        "--speeds-rpm", type=_positive_float, nargs="+", default=None, help="speeds [rpm] (default: the set's)"
+    )
+    ds.add_argument(
+        "--per-object", type=_positive_int, default=None, help="grasps per object and speed (default: the set's)"
+    )
+    ds.add_argument(
+        "--blocks", type=_non_negative_int, default=None, help="parallel pinches (default: lstm 400, test 40, else 0)"
+    )
+    ds.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the randomisation (default 0)")
+    ds.add_argument("--workers", type=_positive_int, default=1, help="processes (default 1)")
     ds.add_argument("--out", required=True, help="output .npz path")
     ds.set_defaults(func=_cmd_sensing_dataset)
     tr = ssub.add_parser("train", help="train the MS-LSTM's LSTM and fit its compensation; write the model file")
     tr.add_argument("--lstm-set", required=True, help="the LSTM set (.npz from `glbench sensing dataset`)")
     tr.add_argument("--compensation-set", required=True, help="the compensation set (.npz)")
     tr.add_argument("--out", default="assets/sensing/ms_lstm.pt", help="the model file (default: the shipped one)")
-    tr.add_argument("--hidden", type=int, default=16, help="LSTM units (default 16)")
-    tr.add_argument("--epochs", type=int, default=12, help="passes over the LSTM set (default 12)")
-    tr.add_argument("--batch", type=int, default=32, help="sequences per step (default 32)")
-    tr.add_argument("--lr", type=float, default=1e-2, help="Adam's learning rate (default 0.01)")
-    tr.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    tr.add_argument("--hidden", type=_positive_int, default=16, help="LSTM units (default 16)")
+    tr.add_argument("--epochs", type=_positive_int, default=12, help="passes over the LSTM set (default 12)")
+    tr.add_argument("--batch", type=_positive_int, default=32, help="sequences per step (default 32)")
+    tr.add_argument("--lr", type=_positive_float, default=1e-2, help="Adam's learning rate (default 0.01)")
+    tr.add_argument("--seed", type=_non_negative_int, default=0, help="seed (default 0)")
     tr.add_argument(
         "--inputs",
         choices=("paper", "with-speed"),
@@ -660,6 +728,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except GLBenchError as exc:
         print(f"glbench: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        # the reader went away (`glbench list objects | head`): stop quietly, and let no
+        # later flush of stdout complain at exit
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_CLOSED_PIPE
     except OSError as exc:  # an output path that cannot be written, an unreadable input
         print(f"glbench: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

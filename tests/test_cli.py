@@ -1,8 +1,10 @@
 """The command line: the mechanism report and its JSON, bad input → exit 2."""
 
 import json
+import shlex
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -56,3 +58,65 @@ def test_validate_quick_writes_its_figures(tmp_path, capsys):
     assert all(v < 1e-6 for v in data["fk_pinocchio_vs_pybullet_max_m"].values())
     (comparison,) = data["linkage_vs_transmission"]
     assert abs(comparison["total_difference"]) <= 0.05 and comparison["max_joint_difference_deg"] < 1.0
+
+
+@pytest.mark.parametrize(
+    ("argv", "option"),
+    [
+        (["run", "squeeze-quick", "--entries", ""], "--entries"),
+        (["run", "squeeze-quick", "--entries", "gl-robot/model/current-limit,"], "--entries"),
+        (["run", "squeeze-quick", "--workers", "0"], "--workers"),
+        (["bench", "--workers", "0"], "--workers"),
+        (["run", "squeeze-quick", "--seed", "-1"], "--seed"),
+        (["demo", "--seed", "-1"], "--seed"),
+        (["sensing", "dataset", "--per-object", "0", "--out", "d.npz"], "--per-object"),
+        (["sensing", "dataset", "--workers", "0", "--out", "d.npz"], "--workers"),
+        (["sensing", "dataset", "--speeds-rpm", "0", "--out", "d.npz"], "--speeds-rpm"),
+        (["sensing", "train", "--lstm-set", "a.npz", "--compensation-set", "b.npz", "--epochs", "0"], "--epochs"),
+        (["run", "squeeze-quick", "--address", "127.0.0.1:6379"], "--address"),
+    ],
+)
+def test_an_empty_or_zero_option_exits_2_naming_it(argv, option, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    try:
+        code = main([*argv, "--out", "out"] if argv[0] in ("run", "bench") else argv)
+    except SystemExit as exc:  # refused by the option's type, as argparse refuses
+        code = exc.code
+    assert code == 2
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "error" in last and option in last
+    assert not (tmp_path / "out").exists() and not (tmp_path / "d.npz").exists()
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["mechanism", "--json", "{blocker}/m.json"],
+        ["validate", "--quick", "--json", "{blocker}/v.json"],
+        ["run", "squeeze-quick", "--out", "{blocker}"],
+        ["run", "squeeze-quick", "--out", "{blocker}/run"],
+        ["leaderboard", "r.json", "--out", "{blocker}"],
+        ["sensing", "dataset", "--out", "{folder}"],
+        ["sensing", "train", "--lstm-set", "a.npz", "--compensation-set", "b.npz", "--out", "{blocker}/m.pt"],
+    ],
+)
+def test_an_output_path_that_cannot_be_written_is_refused_before_any_work(argv, tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    argv = [a.format(blocker=blocker, folder=tmp_path) for a in argv]
+    t0 = time.perf_counter()
+    assert main(argv) == 2
+    assert time.perf_counter() - t0 < 5.0  # refused at once: no model report, no simulation printed first
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err.count("\n") == 1 and ("--json" in captured.err or "--out" in captured.err)
+    assert str(blocker) in captured.err or str(tmp_path) in captured.err
+    assert blocker.read_text() == "x"
+
+
+def test_a_closed_pipe_ends_the_output_quietly():
+    # the reader is gone before glbench writes its first line (`head -n 0` exits at once)
+    script = f'{shlex.quote(sys.executable)} -m glbench list objects | head -n 0; echo "status ${{PIPESTATUS[0]}}"'
+    proc = subprocess.run(["/bin/bash", "-c", script], check=True, capture_output=True, text=True, timeout=120)
+    assert proc.stdout == "status 141\n"  # 128 + SIGPIPE, as a Unix tool ends
+    assert "error" not in proc.stderr and "Traceback" not in proc.stderr and "Exception" not in proc.stderr
