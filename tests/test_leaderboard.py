@@ -3,6 +3,7 @@ table, and `make bench` end to end."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import shutil
 import subprocess
@@ -31,17 +32,19 @@ average_s = 0.3
 ENTRIES = ("gl-robot/model/current-limit", "parallel-jaw/current-linear/current-limit")
 
 
-def _report(tmp_path: Path, version: int, name: str) -> Path:
+def _report(tmp_path: Path, version: int, name: str, seed: int = 0) -> Path:
     spec = tmp_path / f"{name}.toml"
     spec.write_text(TASK.format(version=version))
     task = load_task(str(spec))
-    return run_suite(SuiteSpec(task.name, (task,), entries=ENTRIES), tmp_path / name, workers=1, progress=None)
+    suite = SuiteSpec(task.name, (task,), entries=ENTRIES)
+    return run_suite(suite, tmp_path / name, seed=seed, workers=1, progress=None)
 
 
 @pytest.fixture(scope="module")
 def reports(tmp_path_factory):
+    """Version 1 at seed 0, version 2, version 1 at seed 1 (the same task, other trials)."""
     tmp = tmp_path_factory.mktemp("boards")
-    return _report(tmp, 1, "a"), _report(tmp, 2, "b")
+    return _report(tmp, 1, "a"), _report(tmp, 2, "b"), _report(tmp, 1, "c", seed=1)
 
 
 def test_one_row_per_entry_one_column_per_metric(reports, tmp_path, capsys):
@@ -64,8 +67,8 @@ def test_one_row_per_entry_one_column_per_metric(reports, tmp_path, capsys):
 
 
 def test_merging_reports_adds_their_trials(reports):
-    a = load_report(reports[0])
-    board = build_leaderboard([("a", a), ("a again", a)])
+    a, c = load_report(reports[0]), load_report(reports[2])
+    board = build_leaderboard([("a", a), ("c", c)])
     assert all(r["trials"] == 2 for r in board["rows"])
     table = [line for line in render_markdown(board).splitlines() if line.startswith("| `")]
     assert table and not any("—" in line for line in table)
@@ -79,6 +82,29 @@ def test_reports_of_different_task_versions_are_not_merged(reports, tmp_path, ca
     assert not out.exists()
     with pytest.raises(LeaderboardError, match="no report"):
         build_leaderboard([])
+
+
+def test_a_report_given_twice_is_refused_and_no_trial_counts_twice(reports, tmp_path, capsys):
+    out = tmp_path / "board"
+    assert main(["leaderboard", str(reports[0]), str(reports[0]), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "given twice" in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()
+    a = load_report(reports[0])
+    copy = json.loads(json.dumps(a))
+    copy["trials"] = copy["trials"][:1]  # one trial of a in another report (a copied log line)
+    with pytest.raises(LeaderboardError, match=a["trials"][0]["trial_id"]):
+        build_leaderboard([("a", a), ("copy", copy)])
+
+
+def test_a_report_whose_trials_disagree_with_its_task_version_is_refused(reports):
+    a = json.loads(json.dumps(load_report(reports[0])))
+    a["trials"][1]["task_version"] = 7
+    with pytest.raises(LeaderboardError, match=r"is of task 'squeeze-board' v7, but the report's task is v1"):
+        build_leaderboard([("a", a)])
+    a["trials"][1]["task_version"], a["trials"][1]["task"] = 1, "elsewhere"
+    with pytest.raises(LeaderboardError, match="absent"):
+        build_leaderboard([("a", a)])
 
 
 def test_an_unreadable_report_exits_2(tmp_path, capsys):
@@ -143,7 +169,14 @@ def _synthetic_report(trials: list[dict]) -> dict:
 
 def _trial(entry: str, outcome: str, figures: dict) -> dict:
     point = {"grasp": "enveloping", "theta1_deg": 40.0, "set_force_n": 150.0, "direction": "radial"}
-    return {"task": "pull-env", "entry": entry, "point": point, "outcome": outcome, "figures": figures}
+    trial_id = f"{next(_IDS):016x}"
+    return {
+        "trial_id": trial_id, "task": "pull-env", "task_version": 1, "entry": entry, "point": point,
+        "outcome": outcome, "figures": figures,
+    }  # fmt: skip
+
+
+_IDS = itertools.count(1)
 
 
 def test_cells_tell_not_run_not_applicable_invalid_and_undefined_apart():

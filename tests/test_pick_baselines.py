@@ -110,6 +110,7 @@ def _trial(entry, obj, outcome, groups):
     return {
         "trial_id": f"{entry}:{obj}",
         "task": "pick",
+        "task_version": 1,
         "entry": entry,
         "point": {"object": obj, "grasp": "g"},
         "repeat": 0,

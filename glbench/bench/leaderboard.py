@@ -332,16 +332,31 @@ def build_leaderboard(reports: Sequence[tuple[str, dict[str, Any]]]) -> dict[str
     """Merge ``(source, report)`` pairs into a leaderboard.
 
     Raises:
-        LeaderboardError: if a task's version or spec differs between reports, or no
-            report is given.
+        LeaderboardError: if a task's version or spec differs between reports, a trial's
+            task version differs from its report's task, a trial is in two reports (the
+            same report given twice), or no report is given.
     """
     if not reports:
         raise LeaderboardError("no report to merge")
     specs: dict[str, dict[str, Any]] = {}
     spec_source: dict[str, str] = {}
     trials: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    trial_source: dict[str, str] = {}  # trial id → the report it came from
     entries: set[str] = set()
     for source, report in reports:
+        versions = {task["name"]: task["version"] for task in report["tasks"]}
+        for t in report["trials"]:
+            if versions.get(t["task"]) != t["task_version"]:
+                raise LeaderboardError(
+                    f"{source}: trial {t['trial_id']} is of task {t['task']!r} v{t['task_version']}, but the "
+                    f"report's task is {'v' + str(versions[t['task']]) if t['task'] in versions else 'absent'}"
+                )
+            if t["trial_id"] in trial_source:
+                raise LeaderboardError(
+                    f"trial {t['trial_id']} is in {trial_source[t['trial_id']]} and in {source}: the same report "
+                    "given twice, or two runs of the same seed and fidelity; a trial is counted once"
+                )
+            trial_source[t["trial_id"]] = source
         for task in report["tasks"]:
             name = task["name"]
             if name in specs and specs[name] != task:
