@@ -360,3 +360,65 @@ def test_the_report_schema_knows_every_outcome():
     schema = json.loads(SCHEMA_PATH.read_text())
     enum = schema["properties"]["trials"]["items"]["properties"]["outcome"]["enum"]
     assert set(enum) == {*OUTCOMES, "error"}
+
+
+@pytest.fixture(scope="module")
+def logged_run(tmp_path_factory):
+    """A finished one-trial run (seed 0) and a record of the same trial at seed 7."""
+    tmp = tmp_path_factory.mktemp("logged")
+    task = load_task(str(_task_file(tmp, forces="[60.0]")))
+    suite = SuiteSpec(task.name, (task,), entries=GL)
+    run_suite(suite, tmp / "seed0", workers=1, progress=None)
+    run_suite(suite, tmp / "seed7", seed=7, workers=1, progress=None)
+    good = (tmp / "seed0" / LOG_NAME).read_text()
+    other = (tmp / "seed7" / LOG_NAME).read_text()
+    return tmp, good, other
+
+
+def _forged(good: str, **changes) -> str:
+    record = json.loads(good)
+    for key, value in changes.items():
+        if key == "figure":
+            record["figures"][next(iter(record["figures"]))] = value
+        else:
+            record[key] = value
+    return json.dumps(record, allow_nan=True) + "\n"
+
+
+@pytest.mark.parametrize(
+    ("lines", "message"),
+    [
+        (lambda good, other: ["42\n", good], "line 1: not a trial record"),
+        (lambda good, other: ['{"trial_id": "abc"}\n', good], "line 1: not a trial record"),
+        (lambda good, other: ["\x00\xff\xfe garbage\n", good], "line 1 is not JSON"),
+        (lambda good, other: [other], "is not a trial of this run"),
+        (lambda good, other: [_forged(good, repeat=3)], "repeat differ"),
+        (lambda good, other: [_forged(good, task_version=9)], "task_version differ"),
+        (lambda good, other: [good, good], "already logged at line 1"),
+        (lambda good, other: [_forged(good, figure=float("nan"))], "is not finite"),
+    ],
+)
+def test_a_resumed_log_holds_only_trials_of_this_run(logged_run, tmp_path, capsys, lines, message):
+    src, good, other = logged_run
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "run.json").write_bytes((src / "seed0" / "run.json").read_bytes())
+    text = "".join(lines(good, other))
+    (out / LOG_NAME).write_bytes(text.encode("latin-1") if "\xff" in text else text.encode())
+    task_path = src / "squeeze-test.toml"
+    code = main(["run", str(task_path), "--entries", GL[0], "--workers", "1", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and str(out / LOG_NAME) in err and message in err
+    assert not (out / "report.json").exists()
+
+
+def test_a_log_without_its_run_file_is_refused(logged_run, tmp_path, capsys):
+    src, _, other = logged_run
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / LOG_NAME).write_text(other)
+    assert main(["run", str(src / "squeeze-test.toml"), "--entries", GL[0], "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "has no run.json" in err and err.count("\n") == 1
+    assert not (out / "run.json").exists() and not (out / "report.json").exists()

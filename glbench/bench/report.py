@@ -8,6 +8,7 @@ Everything but ``created_utc``, ``wall_s``, ``workers``, ``machine`` and the tri
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -29,6 +30,7 @@ __all__ = [
     "build_report",
     "load_report",
     "validate_report",
+    "validate_trial_record",
     "write_report",
 ]
 
@@ -116,6 +118,26 @@ def build_report(run_info: dict[str, Any], records: list[dict[str, Any]], *, wal
     }
 
 
+def validate_trial_record(record: Any) -> str | None:
+    """What is wrong with ``record`` as a trial of a report (a line of ``trials.jsonl``),
+    by the schema's trial item; ``None`` if nothing.
+    """
+    import jsonschema
+
+    schema = _schema()
+    item = {**schema["properties"]["trials"]["items"], "$defs": schema.get("$defs", {})}
+    error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(item).iter_errors(record))
+    if error is None:
+        return None
+    where = "/".join(str(p) for p in error.absolute_path)
+    return f"{where}: {error.message}" if where else error.message
+
+
+@functools.lru_cache(maxsize=1)
+def _schema() -> dict[str, Any]:
+    return dict(json.loads(SCHEMA_PATH.read_text()))
+
+
 def validate_report(report: Any, source: str = "report") -> None:
     """Check ``report`` against the schema.
 
@@ -124,9 +146,8 @@ def validate_report(report: Any, source: str = "report") -> None:
     """
     import jsonschema
 
-    schema = json.loads(SCHEMA_PATH.read_text())
     try:
-        jsonschema.validate(report, schema, cls=jsonschema.Draft202012Validator)
+        jsonschema.validate(report, _schema(), cls=jsonschema.Draft202012Validator)
     except jsonschema.ValidationError as exc:
         where = "/".join(str(p) for p in exc.absolute_path) or "(top level)"
         raise ReportError(f"{source}: {where}: {exc.message}") from None

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import sys
 import time
@@ -83,8 +84,13 @@ def expand(suite: SuiteSpec, seed: int, fidelity: str = "transmission") -> list[
     return trials
 
 
-def _read_log(path: Path) -> list[dict[str, Any]]:
-    """The finished trials of a log; a torn last line (a killed run) is dropped and cut."""
+def _read_log(path: Path) -> list[tuple[int, Any]]:
+    """The finished trials of a log, as (line number, parsed JSON); a torn last line (a
+    killed run) is dropped and cut.
+
+    Raises:
+        RunError: naming the file and line of a line that is not JSON (but the last).
+    """
     if not path.exists():
         return []
     raw = path.read_bytes()
@@ -96,8 +102,8 @@ def _read_log(path: Path) -> list[dict[str, Any]]:
             good += len(line) + 1
             continue
         try:
-            records.append(json.loads(line))
-        except json.JSONDecodeError:
+            records.append((i + 1, json.loads(line)))
+        except ValueError:  # not JSON, or not UTF-8
             if i >= len(lines) - 2:  # the last line, torn by a kill
                 break
             raise RunError(f"{path}: line {i + 1} is not JSON; the log is corrupt") from None
@@ -106,6 +112,49 @@ def _read_log(path: Path) -> list[dict[str, Any]]:
         with open(path, "r+b") as fh:
             fh.truncate(min(good, len(raw)))
     return records
+
+
+IDENTITY = ("task", "task_version", "entry", "point", "repeat", "seed")
+"""The fields of a log record that say which trial it is."""
+
+
+def _checked_log(path: Path, trials: list[Trial]) -> dict[str, dict[str, Any]]:
+    """The log's records by trial id, each checked to be a finished trial of this run:
+    a trial record (the report schema's), one of ``trials`` (its id and identity), once,
+    its figures finite.
+
+    Raises:
+        RunError: naming the file and line of the first record that is not.
+    """
+    from glbench.bench.report import validate_trial_record
+
+    expected = {t.trial_id: t for t in trials}
+    finished: dict[str, dict[str, Any]] = {}
+    lines: dict[str, int] = {}
+    for line, record in _read_log(path):
+        where = f"{path}: line {line}"
+        problem = validate_trial_record(record)
+        if problem is not None:
+            raise RunError(f"{where}: not a trial record ({problem}); the log is corrupt or not glbench's")
+        tid = record["trial_id"]
+        trial = expected.get(tid)
+        if trial is None:
+            raise RunError(
+                f"{where}: trial {tid} is not a trial of this run (another seed, fidelity, task version or "
+                "entry set); use another --out"
+            )
+        identity = {"task": trial.task.name, "task_version": trial.task.version, "entry": trial.entry,
+                    "point": trial.point, "repeat": trial.repeat, "seed": trial.seed}  # fmt: skip
+        wrong = [k for k in IDENTITY if record[k] != identity[k]]
+        if wrong:
+            raise RunError(f"{where}: trial {tid}'s {', '.join(wrong)} differ from the run's trial of that id")
+        if tid in finished:
+            raise RunError(f"{where}: trial {tid} is already logged at line {lines[tid]}")
+        bad = [k for k, v in record["figures"].items() if isinstance(v, float) and not math.isfinite(v)]
+        if bad:
+            raise RunError(f"{where}: trial {tid}'s figure {bad[0]} is not finite")
+        finished[tid], lines[tid] = record, line
+    return finished
 
 
 class _Progress:
@@ -169,6 +218,9 @@ def run_suite(
         "tasks": [t.to_dict() for t in suite.tasks],
     }
     run_path = out / RUN_NAME
+    log_path = out / LOG_NAME
+    if not run_path.exists() and log_path.exists() and log_path.stat().st_size > 0:
+        raise RunError(f"{log_path} has no {RUN_NAME} beside it: it cannot be told whose run it is; use another --out")
     if run_path.exists():
         try:
             previous = json.loads(run_path.read_text())
@@ -183,9 +235,7 @@ def run_suite(
 
         write_atomic(run_path, dumps_json(run_info))
     trials = expand(suite, seed, fidelity)
-    known = {t.trial_id for t in trials}
-    log_path = out / LOG_NAME
-    finished = {r["trial_id"]: r for r in _read_log(log_path) if r.get("trial_id") in known}
+    finished = _checked_log(log_path, trials)
     todo = [t for t in trials if t.trial_id not in finished]
     bar = _Progress(len(trials), len(finished), progress) if progress is not None else None
     start = time.perf_counter()
