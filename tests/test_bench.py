@@ -173,6 +173,30 @@ def test_a_trial_that_raises_is_recorded_and_the_run_goes_on(tmp_path, monkeypat
     assert by_force[120.0]["outcome"] == "success"
 
 
+def test_a_trial_with_a_figure_that_is_not_finite_is_an_invalid_simulation(tmp_path, monkeypatch):
+    from glbench.bench.kinds.base import TrialOutcome
+
+    task = load_task(str(_task_file(tmp_path)))
+
+    def broken(params, point, seed, fidelity, entry):
+        figures = {"set_force_n": point["set_force_n"], "measured_force_n": 50.0}
+        if point["set_force_n"] == 60.0:
+            figures["measured_force_n"], figures["estimated_force_n"] = float("nan"), float("inf")
+        return TrialOutcome("success", figures)
+
+    monkeypatch.setattr(KINDS["squeeze"], "run", broken)
+    report = load_report(run_suite(SuiteSpec(task.name, (task,), entries=GL), tmp_path / "r", workers=1, progress=None))
+    by_force = {t["point"]["set_force_n"]: t for t in report["trials"]}
+    bad = by_force[60.0]
+    assert bad["outcome"] == "invalid_simulation"
+    assert (
+        "measured_force_n = nan" in bad["figures"]["detail"] and "estimated_force_n = inf" in bad["figures"]["detail"]
+    )
+    assert set(bad["figures"]) == {"set_force_n", "detail"}
+    assert by_force[120.0]["outcome"] == "success" and by_force[120.0]["figures"]["measured_force_n"] == 50.0
+    assert "NaN" not in (tmp_path / "r" / LOG_NAME).read_text()  # the log stays JSON
+
+
 def test_a_folder_holding_another_run_is_refused(tmp_path, capsys):
     path = _task_file(tmp_path, forces="[60.0]")
     out = tmp_path / "run"

@@ -5,6 +5,7 @@ orders trials longest first.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -13,7 +14,7 @@ from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import TaskSpec
 
-__all__ = ["COST", "Trial", "run_trial", "trial_cost"]
+__all__ = ["COST", "Trial", "finite_or_invalid", "run_trial", "trial_cost"]
 
 
 @dataclass(frozen=True)
@@ -40,6 +41,7 @@ def run_trial(trial: Trial, fidelity: str = "transmission") -> dict[str, Any]:
         outcome, figures, error = result.outcome, result.figures, None
     except Exception as exc:  # a trial that raises is recorded, and the run goes on
         outcome, figures, error = "error", {}, f"{type(exc).__name__}: {exc}"
+    outcome, figures = finite_or_invalid(outcome, figures)
     return {
         "trial_id": trial.trial_id,
         "task": trial.task.name,
@@ -78,3 +80,16 @@ def trial_cost(trial: Trial) -> float:
     kind = trial.task.kind
     base = COST[kind] if kind in COST else float(getattr(KINDS[kind], "cost_s", 1.0))
     return base * gripper_spec(trial.entry.split("/", 1)[0]).cost_factor
+
+
+def finite_or_invalid(outcome: str, figures: dict[str, Any]) -> tuple[str, dict[str, Any]]:
+    """A trial whose figures are all finite as it is; one with a NaN or infinite figure
+    is ``invalid_simulation`` (a finite physics gives finite figures), without those
+    figures and with a ``detail`` naming them.
+    """
+    bad = sorted(k for k, v in figures.items() if isinstance(v, float) and not math.isfinite(v))
+    if not bad:
+        return outcome, figures
+    kept = {k: v for k, v in figures.items() if k not in bad}
+    kept["detail"] = f"not finite: {', '.join(f'{k} = {figures[k]}' for k in bad)} (the trial was {outcome})"
+    return "invalid_simulation", kept
