@@ -255,6 +255,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         fidelity=args.fidelity,
         backend_name=args.backend,
         address=args.address,
+        model=args.model,
     )
     report = load_report(path)
     for agg in report["aggregates"]:
@@ -595,6 +596,12 @@ def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
     )
     parser.add_argument(
         "--seed", type=_non_negative_int, default=0, help="the suite seed (>= 0); each trial's seed derives from it"
+    )
+    parser.add_argument(
+        "--model",
+        default=None,
+        metavar="MODEL.pt",
+        help="the MS-LSTM model file the ms-lstm entries load (default: the shipped one; `glbench sensing train`)",
     )
     parser.add_argument(
         "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"

@@ -446,3 +446,22 @@ def test_a_log_without_its_run_file_is_refused(logged_run, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "has no run.json" in err and err.count("\n") == 1
     assert not (out / "run.json").exists() and not (out / "report.json").exists()
+
+
+def test_a_run_loads_the_model_it_is_given_and_records_it(tmp_path):
+    import shutil
+
+    from glbench.sensing.ms_lstm import DEFAULT_MODEL_PATH, load_model, model_in_use, use_model
+
+    copy = tmp_path / "mine.pt"
+    shutil.copyfile(DEFAULT_MODEL_PATH, copy)
+    task = load_task(str(_task_file(tmp_path, forces="[60.0]")))
+    suite = SuiteSpec(task.name, (task,), entries=("gl-robot/ms-lstm/force-feedback",))
+    try:
+        report = load_report(run_suite(suite, tmp_path / "r", workers=1, progress=None, model=copy))
+        assert model_in_use() == copy
+    finally:
+        use_model(None)
+    assert report["model_sha256"] == load_model(copy).sha256 == load_model(DEFAULT_MODEL_PATH).sha256
+    assert json.loads((tmp_path / "r" / "run.json").read_text())["model_sha256"] == report["model_sha256"]
+    assert report["trials"][0]["outcome"] == "success"

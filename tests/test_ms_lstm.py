@@ -223,3 +223,40 @@ def test_non_finite_weights_are_refused(model_file, tmp_path):
     torch.save(payload, path)
     with pytest.raises(ParameterError, match="non-finite"):
         load_model(path)
+
+
+def _flip_a_tensor_byte(path):
+    """Flip one byte inside a weight tensor's data, where it lies in the file (torch
+    stores tensor data uncompressed and does not check it)."""
+    raw = bytearray(path.read_bytes())
+    weights = _payload(path)["state_dict"]["lstm.weight_ih_l0"].reshape(-1)[:4].numpy().tobytes()
+    at = bytes(raw).find(weights)
+    assert at > 0
+    raw[at + 2] ^= 0x10
+    path.write_bytes(bytes(raw))
+
+
+@pytest.mark.parametrize(
+    ("mutate", "match"),
+    [
+        (_flip_a_tensor_byte, "do not match their SHA-256"),
+        (lambda p: p.write_text("a model, as text\n" * 20), "not a readable glbench model file"),
+        (lambda p: p.write_bytes(p.read_bytes()[: len(p.read_bytes()) // 2]), "not a readable glbench model file"),
+        (lambda p: torch.save({**_payload(p), "meta": {"note": "edited"}}, p), "do not match their SHA-256"),
+    ],
+    ids=["flipped-tensor-byte", "text", "half", "edited-meta"],
+)
+def test_a_model_file_is_checked_against_its_sha256(model_file, tmp_path, mutate, match, capsys):
+    from glbench.cli import main
+
+    path = tmp_path / "bad.pt"
+    path.write_bytes(model_file.read_bytes())
+    load_model(path)  # intact, it loads
+    mutate(path)
+    with pytest.raises(ParameterError, match=match):
+        load_model(path)
+    out = tmp_path / "run"
+    assert main(["run", "squeeze-quick", "--model", str(path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "bad.pt" in err and match in err
+    assert not out.exists()  # refused before any work

@@ -41,12 +41,15 @@ class BackendOptions:
             one here for the run.
         plugins: the plugin modules the runner's process imported; each worker imports
             them before its first trial.
+        model: the MS-LSTM model file the ``ms-lstm`` entries load (``None``: the
+            shipped one); each worker uses it.
     """
 
     fidelity: str
     workers: int | None
     address: str | None
     plugins: tuple[str, ...]
+    model: str | None = None
 
 
 class Session(Protocol):
@@ -68,14 +71,18 @@ Backend = Callable[[BackendOptions], AbstractContextManager["Session"]]
 for the run shuts down)."""
 
 
-def _run(trial: Trial, fidelity: str, plugins: tuple[str, ...]) -> Record:
+def _run(trial: Trial, options: BackendOptions) -> Record:
     from glbench.plugins import load_plugins
 
-    load_plugins(plugins)  # once per worker: already imported modules are skipped
-    return run_trial(trial, fidelity)
+    load_plugins(options.plugins)  # once per worker: already imported modules are skipped
+    if options.model is not None:
+        from glbench.sensing.ms_lstm import use_model
+
+        use_model(options.model)  # read once per worker (cached), then only looked up
+    return run_trial(trial, options.fidelity)
 
 
-def _run_job(job: tuple[Trial, str, tuple[str, ...]]) -> Record:
+def _run_job(job: tuple[Trial, BackendOptions]) -> Record:
     return _run(*job)
 
 
@@ -85,7 +92,7 @@ class _LocalSession:
     slots: int
 
     def map(self, trials: list[Trial]) -> Iterator[Record]:
-        jobs = [(t, self.options.fidelity, self.options.plugins) for t in trials]
+        jobs = [(t, self.options) for t in trials]
         if self.slots == 1 or len(jobs) <= 1:
             yield from map(_run_job, jobs)
             return
@@ -116,7 +123,7 @@ class _RaySession:
 
         def submit() -> None:
             for trial in todo:
-                pending.append(task.remote(trial, self.options.fidelity, self.options.plugins))
+                pending.append(task.remote(trial, self.options))
                 if len(pending) >= self.slots:
                     return
 

@@ -113,6 +113,7 @@ def build_report(run_info: dict[str, Any], records: list[dict[str, Any]], *, wal
         "fidelity": run_info["fidelity"],
         "entries": run_info["entries"],
         "tasks": run_info["tasks"],
+        "model_sha256": run_info.get("model_sha256"),
         "trials": records,
         "aggregates": _aggregate(records),
     }

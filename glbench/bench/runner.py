@@ -189,13 +189,15 @@ def run_suite(
     progress: TextIO | None = sys.stderr,
     backend_name: str = "local",
     address: str | None = None,
+    model: str | os.PathLike[str] | None = None,
 ) -> Path:
     """Run ``suite`` into ``out_dir`` (resuming what is there) and write its report;
     returns the report's path. The trials run on backend ``backend_name``
     (:data:`glbench.bench.backends.BACKENDS`: ``local``, a process pool of ``workers``
     processes, default all cores; ``ray``, Ray tasks on the cluster at ``address``, or
     on a Ray instance started for the run, ``workers`` in flight at most); the report is
-    the same for every backend.
+    the same for every backend. ``model`` is the MS-LSTM model file the ``ms-lstm``
+    entries load (default: the shipped one); the run records its SHA-256.
 
     Raises:
         ParameterError: for a bad worker count, fidelity or backend.
@@ -208,6 +210,9 @@ def run_suite(
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 256):
         raise ParameterError("workers", f"must be an integer in [1, 256], got {workers!r}")
     open_backend = backend(backend_name)
+    from glbench.sensing.ms_lstm import load_model, use_model
+
+    model_path = use_model(model)  # read and checked before any work
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     run_info = {
@@ -216,6 +221,7 @@ def run_suite(
         "fidelity": fidelity,
         "entries": list(suite.entry_names),
         "tasks": [t.to_dict() for t in suite.tasks],
+        "model_sha256": load_model(model_path).sha256,
     }
     run_path = out / RUN_NAME
     log_path = out / LOG_NAME
@@ -228,7 +234,7 @@ def run_suite(
             raise RunError(f"{run_path}: not JSON; not a glbench run folder") from None
         if previous != run_info:
             raise RunError(
-                f"{out} holds a different run (suite, seed, fidelity or task specs differ); use another --out"
+                f"{out} holds a different run (suite, seed, fidelity, task specs or model differ); use another --out"
             )
     else:
         from glbench.io import dumps_json, write_atomic
@@ -243,7 +249,7 @@ def run_suite(
     todo.sort(key=lambda t: (-trial_cost(t), t.trial_id))
     from glbench.plugins import loaded_plugins
 
-    options = BackendOptions(fidelity, workers, address, tuple(loaded_plugins()))
+    options = BackendOptions(fidelity, workers, address, tuple(loaded_plugins()), None if model is None else str(model))
     with open_backend(options) as session, open(log_path, "a") as log:
         n_workers = session.slots
         for record in session.map(todo):

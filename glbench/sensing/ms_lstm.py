@@ -35,18 +35,20 @@ The force is affine in the current at each crank angle; at the switch the estima
 tabulates the two coefficients over the crank's remaining travel, so that a tick costs
 two interpolations.
 
-The model file (:func:`load_model`) holds the LSTM's state dict, the compensation and
-metadata; it is read with ``torch.load(weights_only=True)`` and every field is checked.
+The model file (:func:`load_model`) holds the LSTM's state dict, the compensation,
+metadata and the SHA-256 of them all; it is read with ``torch.load(weights_only=True)``,
+every field is checked and the digest recomputed.
 """
 
 from __future__ import annotations
 
 import functools
+import hashlib
 import io
+import json
 import math
+import os
 import pathlib
-import pickle
-import zipfile
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -75,11 +77,15 @@ __all__ = [
     "EnvelopingForce",
     "MSLSTMEstimator",
     "MSLSTMModel",
+    "content_sha256",
     "load_model",
+    "model_in_use",
     "save_model",
+    "use_model",
 ]
 
-MODEL_FORMAT = 1
+MODEL_FORMAT = 2
+"""2: the file carries the SHA-256 of its contents."""
 MODEL_KIND = "glbench-ms-lstm"
 MIN_ARM_FRACTION = 0.1
 """A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
@@ -95,11 +101,37 @@ class MSLSTMModel:
     lstm: ModeLSTM
     compensation: Compensation
     meta: dict[str, Any] = field(default_factory=dict)
+    sha256: str = ""
+    """The SHA-256 of the file's contents it was read from (:func:`content_sha256`; empty
+    for a model not read from a file)."""
+
+
+def content_sha256(payload: dict[str, Any]) -> str:
+    """The SHA-256 of what a model file holds: every tensor of its state dict (name,
+    dtype, shape, bytes, in name order) and, as canonical JSON, its kind, format, size,
+    inputs, compensation and metadata. A flipped byte anywhere in them changes it.
+    """
+    digest = hashlib.sha256()
+    header = {k: payload.get(k) for k in ("kind", "format", "hidden", "inputs", "compensation", "meta")}
+    digest.update(json.dumps(header, sort_keys=True, separators=(",", ":"), default=str).encode())
+    state = payload.get("state_dict")
+    tensors: dict[str, Any] = state if isinstance(state, dict) else {}
+    for name in sorted(tensors):
+        tensor = tensors[name]
+        if not isinstance(tensor, torch.Tensor):
+            digest.update(f"{name}:not a tensor".encode())
+            continue
+        t = tensor.detach().contiguous().cpu()
+        digest.update(f"{name}:{t.dtype}:{tuple(t.shape)}:".encode())
+        digest.update(t.reshape(-1).view(torch.uint8).numpy().tobytes() if t.numel() else b"")
+    return digest.hexdigest()
 
 
 def save_model(path: pathlib.Path, model: MSLSTMModel) -> None:
-    """Write ``model`` to ``path`` (a torch file of plain data: tensors, numbers, strings)."""
-    payload = {
+    """Write ``model`` to ``path`` (a torch file of plain data: tensors, numbers, strings),
+    with the SHA-256 of its contents (:func:`content_sha256`).
+    """
+    payload: dict[str, Any] = {
         "kind": MODEL_KIND,
         "format": MODEL_FORMAT,
         "hidden": model.lstm.hidden,
@@ -108,6 +140,7 @@ def save_model(path: pathlib.Path, model: MSLSTMModel) -> None:
         "compensation": model.compensation.to_dict(),
         "meta": model.meta,
     }
+    payload["sha256"] = content_sha256(payload)
     buffer = io.BytesIO()  # saved in memory: the archive's inner name does not follow the path
     torch.save(payload, buffer)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -127,15 +160,40 @@ def _bad(path: pathlib.Path, why: str) -> ParameterError:
     return ParameterError("model", f"{path}: {why}")
 
 
-def load_model(path: pathlib.Path | str = DEFAULT_MODEL_PATH) -> MSLSTMModel:
-    """Read a model file written by :func:`save_model`.
+_MODEL_IN_USE: list[pathlib.Path] = [DEFAULT_MODEL_PATH]
+"""The process's model file, the only element (set by :func:`use_model`)."""
+
+
+def use_model(path: os.PathLike[str] | str | None) -> pathlib.Path:
+    """Make ``path`` (``None``: the shipped model) the model file that ``ms-lstm``
+    estimators of this process load by default (``glbench run --model``); it is read
+    and checked first. Returns the path in use.
+
+    Raises:
+        ParameterError: as :func:`load_model`.
+    """
+    chosen = DEFAULT_MODEL_PATH if path is None else pathlib.Path(path)
+    load_model(chosen)
+    _MODEL_IN_USE[0] = chosen
+    return chosen
+
+
+def model_in_use() -> pathlib.Path:
+    """The model file ``ms-lstm`` estimators load by default (:func:`use_model`)."""
+    return _MODEL_IN_USE[0]
+
+
+def load_model(path: os.PathLike[str] | str | None = None) -> MSLSTMModel:
+    """Read a model file written by :func:`save_model` (by default the one in use:
+    :func:`use_model`).
 
     Raises:
         ParameterError: naming the file and what is wrong: missing, not a torch file,
             holding objects other than plain data, another kind or format, a state dict
-            that does not fit the LSTM, or a malformed compensation.
+            that does not fit the LSTM, a malformed compensation, or contents that do not
+            match their SHA-256 (a corrupt or edited file).
     """
-    p = pathlib.Path(path)
+    p = _MODEL_IN_USE[0] if path is None else pathlib.Path(path)
     try:
         stat = p.stat()
     except OSError as exc:
@@ -148,7 +206,7 @@ def _load_cached(path_str: str, size: int, mtime_ns: int) -> MSLSTMModel:
     p = pathlib.Path(path_str)
     try:
         payload = torch.load(p, weights_only=True, map_location="cpu")
-    except (pickle.UnpicklingError, RuntimeError, EOFError, zipfile.BadZipFile, ValueError, OSError) as exc:
+    except Exception as exc:  # torch raises what its unpickler meets (KeyError on a text file)
         raise _bad(p, f"not a readable glbench model file ({_reason(exc)})") from exc
     if not isinstance(payload, dict):
         raise _bad(p, f"holds a {type(payload).__name__}, not a model record")
@@ -179,8 +237,10 @@ def _load_cached(path_str: str, size: int, mtime_ns: int) -> MSLSTMModel:
     except GLBenchError as exc:
         raise _bad(p, str(exc)) from exc
     meta = payload.get("meta")
+    if payload.get("sha256") != content_sha256(payload):
+        raise _bad(p, "its contents do not match their SHA-256: the file is corrupt or was edited")
     lstm.eval()
-    return MSLSTMModel(lstm, compensation, meta if isinstance(meta, dict) else {})
+    return MSLSTMModel(lstm, compensation, meta if isinstance(meta, dict) else {}, str(payload["sha256"]))
 
 
 class EnvelopingForce:
