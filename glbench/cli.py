@@ -20,6 +20,8 @@ from glbench.errors import GLBenchError, ParameterError
 __all__ = ["main"]
 
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+"""128 + SIGINT: a command stopped by Ctrl-C."""
 EXIT_CLOSED_PIPE = 141
 """128 + SIGPIPE: what a Unix tool whose reader closed the pipe exits with."""
 
@@ -226,7 +228,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from glbench.bench.report import load_report
-    from glbench.bench.runner import expand, run_suite
+    from glbench.bench.runner import RunInterrupted, expand, run_suite
     from glbench.bench.spec import resolve
 
     if args.address is not None and args.backend != "ray":
@@ -247,16 +249,24 @@ def _cmd_run(args: argparse.Namespace) -> int:
         f"{suite.name}: {len(suite.tasks)} task(s) × {len(suite.entry_names)} entries, {len(trials)} trials, "
         f"seed {args.seed}, {args.fidelity} fidelity"
     )
-    path = run_suite(
-        suite,
-        args.out,
-        seed=args.seed,
-        workers=args.workers,
-        fidelity=args.fidelity,
-        backend_name=args.backend,
-        address=args.address,
-        model=args.model,
-    )
+    try:
+        path = run_suite(
+            suite,
+            args.out,
+            seed=args.seed,
+            workers=args.workers,
+            fidelity=args.fidelity,
+            backend_name=args.backend,
+            address=args.address,
+            model=args.model,
+        )
+    except RunInterrupted as stop:
+        print(
+            f"glbench: interrupted: {stop.kept} of {stop.total} trials are kept in {stop.log_path}; "
+            "the same command resumes the run",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     report = load_report(path)
     for agg in report["aggregates"]:
         figs = ", ".join(
@@ -735,6 +745,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except GLBenchError as exc:
         print(f"glbench: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("glbench: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # the reader went away (`glbench list objects | head`): stop quietly, and let no
         # later flush of stdout complain at exit

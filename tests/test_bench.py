@@ -465,3 +465,30 @@ def test_a_run_loads_the_model_it_is_given_and_records_it(tmp_path):
     assert report["model_sha256"] == load_model(copy).sha256 == load_model(DEFAULT_MODEL_PATH).sha256
     assert json.loads((tmp_path / "r" / "run.json").read_text())["model_sha256"] == report["model_sha256"]
     assert report["trials"][0]["outcome"] == "success"
+
+
+def _stderr_lines(text: str) -> list[str]:
+    return [line for line in text.splitlines() if line.strip() and not line.startswith("pybullet build time")]
+
+
+def test_ctrl_c_ends_a_run_with_one_line_and_the_same_command_resumes(tmp_path):
+    path = _task_file(tmp_path, forces="[60.0, 90.0, 120.0, 150.0]")
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "glbench", "run", str(path), "--workers", "2", "--entries", GL[0], "--out", str(out)]
+    # Ctrl-C reaches the terminal's whole process group: the runner and its workers
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    log = out / LOG_NAME
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and not (log.exists() and log.read_text().count("\n") >= 1):
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    kept = log.read_text().count("\n")
+    assert proc.returncode == 130
+    lines = _stderr_lines(err.replace("\r", "\n"))
+    message = [line for line in lines if not line.startswith("[")]  # the progress bar's lines aside
+    assert message == [f"glbench: interrupted: {kept} of 4 trials are kept in {log}; the same command resumes the run"]
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err
+    assert 1 <= kept < 4 and not (out / "report.json").exists()
+    subprocess.run(cmd, check=True, capture_output=True, timeout=300)
+    assert len(load_report(out / "report.json")["trials"]) == 4

@@ -16,6 +16,7 @@ and a run started on one backend resumes on another from the same log.
 from __future__ import annotations
 
 import multiprocessing as mp
+import signal
 from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager
 from dataclasses import dataclass
@@ -82,6 +83,13 @@ def _run(trial: Trial, options: BackendOptions) -> Record:
     return run_trial(trial, options.fidelity)
 
 
+def _leave_interrupts_to_the_runner() -> None:
+    # Ctrl-C reaches the whole process group: the runner's process ends the pool (its
+    # workers are terminated); a worker that took the interrupt too would print a
+    # traceback of its own
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _run_job(job: tuple[Trial, BackendOptions]) -> Record:
     return _run(*job)
 
@@ -97,7 +105,7 @@ class _LocalSession:
             yield from map(_run_job, jobs)
             return
         ctx = mp.get_context("spawn")  # fresh interpreters: no simulator state crosses a fork
-        with ctx.Pool(min(self.slots, len(jobs))) as pool:
+        with ctx.Pool(min(self.slots, len(jobs)), initializer=_leave_interrupts_to_the_runner) as pool:
             yield from pool.imap_unordered(_run_job, jobs, chunksize=1)
 
 

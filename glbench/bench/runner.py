@@ -33,7 +33,18 @@ from glbench.bench.spec import SuiteSpec
 from glbench.bench.trial import COST, Trial, run_trial, trial_cost
 from glbench.errors import GLBenchError, ParameterError
 
-__all__ = ["COST", "LOG_NAME", "RUN_NAME", "Trial", "expand", "run_suite", "run_trial", "trial_cost", "trial_seed"]
+__all__ = [
+    "COST",
+    "LOG_NAME",
+    "RUN_NAME",
+    "RunInterrupted",
+    "Trial",
+    "expand",
+    "run_suite",
+    "run_trial",
+    "trial_cost",
+    "trial_seed",
+]
 
 LOG_NAME = "trials.jsonl"
 RUN_NAME = "run.json"
@@ -41,6 +52,20 @@ RUN_NAME = "run.json"
 
 class RunError(GLBenchError):
     """An output folder that holds another run, or an unreadable log."""
+
+
+class RunInterrupted(Exception):
+    """A run stopped by an interrupt (Ctrl-C): its finished trials are kept in its log.
+
+    Attributes:
+        kept: the trials finished and logged.
+        total: the run's trials.
+        log_path: the log that holds them.
+    """
+
+    def __init__(self, kept: int, total: int, log_path: Path) -> None:
+        super().__init__(f"interrupted: {kept} of {total} trials are kept in {log_path}")
+        self.kept, self.total, self.log_path = kept, total, log_path
 
 
 def _canonical(obj: Any) -> str:
@@ -250,15 +275,20 @@ def run_suite(
     from glbench.plugins import loaded_plugins
 
     options = BackendOptions(fidelity, workers, address, tuple(loaded_plugins()), None if model is None else str(model))
-    with open_backend(options) as session, open(log_path, "a") as log:
-        n_workers = session.slots
-        for record in session.map(todo):
-            log.write(_canonical(record) + "\n")
-            log.flush()
-            os.fsync(log.fileno())
-            finished[record["trial_id"]] = record
-            if bar is not None:
-                bar.step()
+    try:
+        with open_backend(options) as session, open(log_path, "a") as log:
+            n_workers = session.slots
+            for record in session.map(todo):
+                log.write(_canonical(record) + "\n")
+                log.flush()
+                os.fsync(log.fileno())
+                finished[record["trial_id"]] = record
+                if bar is not None:
+                    bar.step()
+    except KeyboardInterrupt:
+        if bar is not None:
+            bar.stream.write("\n")  # end the progress line
+        raise RunInterrupted(len(finished), len(trials), log_path) from None
     records = [finished[t.trial_id] for t in sorted(trials, key=lambda t: t.trial_id)]
     report = build_report(run_info, records, wall_s=time.perf_counter() - start, workers=n_workers)
     path = out / "report.json"
