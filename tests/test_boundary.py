@@ -31,7 +31,27 @@ def _forbidden(module: str) -> bool:
 
 
 def test_guarded_packages_exist():
-    assert (ROOT / "driver").is_dir()
+    # a guarded package without files would pass the checks below vacuously
+    for package in GUARDED:
+        assert len(list((ROOT / package).rglob("*.py"))) >= 2, package
+
+
+def test_the_mechanism_model_needs_numpy_alone():
+    """The model (Eqs. 1–35) is plain numpy: no simulator, no learning, nothing of
+    glbench's but itself and its errors — what a gripper designer reuses alone."""
+    import sys
+
+    allowed = {"numpy", "glbench"}
+    found = {}
+    for f in sorted((ROOT / "mechanism").rglob("*.py")):
+        for m in _imports(f):
+            top = m.split(".", maxsplit=1)[0]
+            inside = m.startswith(("glbench.mechanism", "glbench.errors")) or top != "glbench"
+            if not m or top == "__future__" or top in sys.stdlib_module_names:
+                continue
+            if top not in allowed or not inside:
+                found[f"{f.relative_to(ROOT.parent)}: {m}"] = True
+    assert list(found) == []
 
 
 @pytest.mark.parametrize("package", GUARDED)
