@@ -592,9 +592,11 @@ def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
         default=None,
         help="trials at once (default: all cores; with --backend ray, the cluster's CPUs)",
     )
+    from glbench.bench.backends import BACKENDS
+
     parser.add_argument(
         "--backend",
-        choices=("local", "ray"),
+        choices=tuple(BACKENDS),
         default="local",
         help="where the trials run: local processes (default) or Ray tasks (README: Running on a cluster)",
     )

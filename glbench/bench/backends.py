@@ -20,10 +20,12 @@ import signal
 from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
-from glbench.bench.trial import Trial, run_trial
 from glbench.errors import ParameterError
+
+if TYPE_CHECKING:  # the registry is read by the command line, which loads no simulator
+    from glbench.bench.trial import Trial
 
 __all__ = ["BACKENDS", "Backend", "BackendOptions", "Session", "backend", "local_pool", "ray_cluster"]
 
@@ -73,6 +75,7 @@ for the run shuts down)."""
 
 
 def _run(trial: Trial, options: BackendOptions) -> Record:
+    from glbench.bench.trial import run_trial
     from glbench.plugins import load_plugins
 
     load_plugins(options.plugins)  # once per worker: already imported modules are skipped

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import os
 import sys
 import time
@@ -30,7 +29,7 @@ from glbench.bench.backends import BackendOptions, backend
 from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import SuiteSpec
-from glbench.bench.trial import COST, Trial, run_trial, trial_cost
+from glbench.bench.trial import COST, Trial, non_finite, run_trial, trial_cost
 from glbench.errors import GLBenchError, ParameterError
 
 __all__ = [
@@ -139,10 +138,6 @@ def _read_log(path: Path) -> list[tuple[int, Any]]:
     return records
 
 
-IDENTITY = ("task", "task_version", "entry", "point", "repeat", "seed")
-"""The fields of a log record that say which trial it is."""
-
-
 def _checked_log(path: Path, trials: list[Trial]) -> dict[str, dict[str, Any]]:
     """The log's records by trial id, each checked to be a finished trial of this run:
     a trial record (the report schema's), one of ``trials`` (its id and identity), once,
@@ -168,14 +163,13 @@ def _checked_log(path: Path, trials: list[Trial]) -> dict[str, dict[str, Any]]:
                 f"{where}: trial {tid} is not a trial of this run (another seed, fidelity, task version or "
                 "entry set); use another --out"
             )
-        identity = {"task": trial.task.name, "task_version": trial.task.version, "entry": trial.entry,
-                    "point": trial.point, "repeat": trial.repeat, "seed": trial.seed}  # fmt: skip
-        wrong = [k for k in IDENTITY if record[k] != identity[k]]
+        identity = trial.identity()
+        wrong = [k for k in identity if record[k] != identity[k]]
         if wrong:
             raise RunError(f"{where}: trial {tid}'s {', '.join(wrong)} differ from the run's trial of that id")
         if tid in finished:
             raise RunError(f"{where}: trial {tid} is already logged at line {lines[tid]}")
-        bad = [k for k, v in record["figures"].items() if isinstance(v, float) and not math.isfinite(v)]
+        bad = non_finite(record["figures"])
         if bad:
             raise RunError(f"{where}: trial {tid}'s figure {bad[0]} is not finite")
         finished[tid], lines[tid] = record, line

@@ -14,7 +14,7 @@ from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import TaskSpec
 
-__all__ = ["COST", "Trial", "finite_or_invalid", "run_trial", "trial_cost"]
+__all__ = ["COST", "Trial", "finite_or_invalid", "non_finite", "run_trial", "trial_cost"]
 
 
 @dataclass(frozen=True)
@@ -27,6 +27,15 @@ class Trial:
     repeat: int
     trial_id: str
     seed: int
+
+    def identity(self) -> dict[str, Any]:
+        """What its log record says it is: id, task, task version, entry, point, repeat,
+        seed (the record's other fields are what it measured).
+        """
+        return {
+            "trial_id": self.trial_id, "task": self.task.name, "task_version": self.task.version,
+            "entry": self.entry, "point": self.point, "repeat": self.repeat, "seed": self.seed,
+        }  # fmt: skip
 
 
 def run_trial(trial: Trial, fidelity: str = "transmission") -> dict[str, Any]:
@@ -43,13 +52,7 @@ def run_trial(trial: Trial, fidelity: str = "transmission") -> dict[str, Any]:
         outcome, figures, error = "error", {}, f"{type(exc).__name__}: {exc}"
     outcome, figures = finite_or_invalid(outcome, figures)
     return {
-        "trial_id": trial.trial_id,
-        "task": trial.task.name,
-        "task_version": trial.task.version,
-        "entry": trial.entry,
-        "point": trial.point,
-        "repeat": trial.repeat,
-        "seed": trial.seed,
+        **trial.identity(),
         "outcome": outcome,
         "figures": figures,
         "error": error,
@@ -87,9 +90,14 @@ def finite_or_invalid(outcome: str, figures: dict[str, Any]) -> tuple[str, dict[
     is ``invalid_simulation`` (a finite physics gives finite figures), without those
     figures and with a ``detail`` naming them.
     """
-    bad = sorted(k for k, v in figures.items() if isinstance(v, float) and not math.isfinite(v))
+    bad = non_finite(figures)
     if not bad:
         return outcome, figures
     kept = {k: v for k, v in figures.items() if k not in bad}
     kept["detail"] = f"not finite: {', '.join(f'{k} = {figures[k]}' for k in bad)} (the trial was {outcome})"
     return "invalid_simulation", kept
+
+
+def non_finite(figures: dict[str, Any]) -> list[str]:
+    """The names of ``figures`` that are NaN or infinite, sorted."""
+    return sorted(k for k, v in figures.items() if isinstance(v, float) and not math.isfinite(v))
