@@ -15,7 +15,7 @@ import pytest
 
 from glbench.bench.kinds import KINDS
 from glbench.bench.report import VOLATILE_KEYS, ReportError, load_report
-from glbench.bench.runner import LOG_NAME, expand, run_suite
+from glbench.bench.runner import LOG_NAME, RunError, expand, run_suite
 from glbench.bench.spec import SuiteSpec, load_suite, load_task, parse_task, suite_names, task_names
 from glbench.cli import main
 from glbench.errors import TaskSpecError
@@ -449,22 +449,22 @@ def test_a_log_without_its_run_file_is_refused(logged_run, tmp_path, capsys):
 
 
 def test_a_run_loads_the_model_it_is_given_and_records_it(tmp_path):
-    import shutil
+    import dataclasses
 
-    from glbench.sensing.ms_lstm import DEFAULT_MODEL_PATH, load_model, model_in_use, use_model
+    from glbench.sensing.ms_lstm import DEFAULT_MODEL_PATH, load_model, model_in_use, save_model
 
-    copy = tmp_path / "mine.pt"
-    shutil.copyfile(DEFAULT_MODEL_PATH, copy)
+    mine = tmp_path / "mine.pt"  # the shipped weights under other metadata: another file, another digest
+    shipped = load_model(DEFAULT_MODEL_PATH)
+    save_model(mine, dataclasses.replace(shipped, meta={"note": "mine"}))
     task = load_task(str(_task_file(tmp_path, forces="[60.0]")))
     suite = SuiteSpec(task.name, (task,), entries=("gl-robot/ms-lstm/force-feedback",))
-    try:
-        report = load_report(run_suite(suite, tmp_path / "r", workers=1, progress=None, model=copy))
-        assert model_in_use() == copy
-    finally:
-        use_model(None)
-    assert report["model_sha256"] == load_model(copy).sha256 == load_model(DEFAULT_MODEL_PATH).sha256
+    report = load_report(run_suite(suite, tmp_path / "r", workers=1, progress=None, model=mine))
+    assert report["model_sha256"] == load_model(mine).sha256 != shipped.sha256
     assert json.loads((tmp_path / "r" / "run.json").read_text())["model_sha256"] == report["model_sha256"]
     assert report["trials"][0]["outcome"] == "success"
+    assert model_in_use() == DEFAULT_MODEL_PATH  # the process's model as it was
+    with pytest.raises(RunError, match="different run"):  # the folder is this model's run
+        run_suite(suite, tmp_path / "r", workers=1, progress=None)
 
 
 def _stderr_lines(text: str) -> list[str]:

@@ -25,7 +25,7 @@ import time
 from pathlib import Path
 from typing import Any, TextIO
 
-from glbench.bench.backends import BackendOptions, backend
+from glbench.bench.backends import Backend, BackendOptions, backend
 from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import SuiteSpec
@@ -222,17 +222,33 @@ def run_suite(
         ParameterError: for a bad worker count, fidelity or backend.
         RunError: if ``out_dir`` holds a different run.
     """
-    from glbench.bench.report import build_report, write_report
+    from glbench.plugins import loaded_plugins
+    from glbench.sensing.ms_lstm import using_model
     from glbench.sim.settings import settings_for
 
     settings_for(fidelity)  # validates the name
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 256):
         raise ParameterError("workers", f"must be an integer in [1, 256], got {workers!r}")
     open_backend = backend(backend_name)
-    from glbench.sensing.ms_lstm import load_model, use_model
+    with using_model(model) as model_path:  # read and checked before any work
+        plugins = tuple(loaded_plugins())
+        options = BackendOptions(fidelity, workers, address, plugins, None if model is None else str(model_path))
+        return _run(suite, Path(out_dir), seed, open_backend, options, progress)
 
-    model_path = use_model(model)  # read and checked before any work
-    out = Path(out_dir)
+
+def _run(
+    suite: SuiteSpec,
+    out: Path,
+    seed: int,
+    open_backend: Backend,
+    options: BackendOptions,
+    progress: TextIO | None,
+) -> Path:
+    """:func:`run_suite` once its inputs are checked and its model is in use."""
+    from glbench.bench.report import build_report, write_report
+    from glbench.sensing.ms_lstm import load_model
+
+    fidelity = options.fidelity
     out.mkdir(parents=True, exist_ok=True)
     run_info = {
         "suite": suite.name,
@@ -240,7 +256,7 @@ def run_suite(
         "fidelity": fidelity,
         "entries": list(suite.entry_names),
         "tasks": [t.to_dict() for t in suite.tasks],
-        "model_sha256": load_model(model_path).sha256,
+        "model_sha256": load_model().sha256,
     }
     run_path = out / RUN_NAME
     log_path = out / LOG_NAME
@@ -266,9 +282,6 @@ def run_suite(
     start = time.perf_counter()
     # longest first (the order trials finish in changes nothing: the report is in id order)
     todo.sort(key=lambda t: (-trial_cost(t), t.trial_id))
-    from glbench.plugins import loaded_plugins
-
-    options = BackendOptions(fidelity, workers, address, tuple(loaded_plugins()), None if model is None else str(model))
     try:
         with open_backend(options) as session, open(log_path, "a") as log:
             n_workers = session.slots

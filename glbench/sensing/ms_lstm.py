@@ -42,6 +42,7 @@ every field is checked and the digest recomputed.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import io
@@ -49,6 +50,7 @@ import json
 import math
 import os
 import pathlib
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -82,6 +84,7 @@ __all__ = [
     "model_in_use",
     "save_model",
     "use_model",
+    "using_model",
 ]
 
 MODEL_FORMAT = 2
@@ -176,6 +179,16 @@ def use_model(path: os.PathLike[str] | str | None) -> pathlib.Path:
     load_model(chosen)
     _MODEL_IN_USE[0] = chosen
     return chosen
+
+
+@contextlib.contextmanager
+def using_model(path: os.PathLike[str] | str | None) -> Iterator[pathlib.Path]:
+    """:func:`use_model` for the length of a ``with`` block, then the model in use before."""
+    previous = model_in_use()
+    try:
+        yield use_model(path)
+    finally:
+        _MODEL_IN_USE[0] = previous
 
 
 def model_in_use() -> pathlib.Path:
