@@ -122,6 +122,9 @@ class GLRobotBody:
         self.joint, links = name_maps(self.body, c)
         self.link.update(links)
         self._configure_dynamics()
+        self.phalanx_links: list[list[int]] = [[self.link[f"{f}_{p}"] for p in PHALANX_NAMES] for f in FINGERS]
+        """Per finger (``FINGERS`` order), its phalanges' link indices (``PHALANX_NAMES``
+        order): what ground truth reads contacts on."""
         self._torques: list[tuple[str, float]] = []  # (joint, torque) of the last before_step
 
     @property

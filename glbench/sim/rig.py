@@ -18,7 +18,6 @@ from typing import Protocol
 from glbench.description.gl_robot import FINGERS
 from glbench.driver import DriverCommand, DriverReading, MotorDriver
 from glbench.errors import InvalidSimulation
-from glbench.mechanism.params import PHALANX_NAMES
 from glbench.sim.gl_robot import GLRobotBody
 from glbench.sim.truth import TruthSample, finger_normals_n, sample_truth
 from glbench.sim.world import World
@@ -182,8 +181,7 @@ class GripperRig:
         """
         if self.obj is None:
             return [0.0] * len(FINGERS)
-        links = [[self.robot.link[f"{f}_{p}"] for p in PHALANX_NAMES] for f in FINGERS]
-        return finger_normals_n(self.world.client, self.robot.body, links, self.obj)
+        return finger_normals_n(self.world.client, self.robot.body, self.robot.phalanx_links, self.obj)
 
     def run(self, command: DriverCommand, duration_s: float) -> DriverReading:
         """Hold ``command`` for ``duration_s``; returns the last reading."""

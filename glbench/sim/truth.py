@@ -167,7 +167,7 @@ def sample_truth(robot: GLRobotBody, obj: int | None) -> TruthSample:
     if obj is None:
         contacts = {f: dict.fromkeys(PHALANX_NAMES, NO_CONTACT) for f in FINGERS}
     else:
-        links = [robot.link[f"{f}_{p}"] for f in FINGERS for p in PHALANX_NAMES]
+        links = [link for finger in robot.phalanx_links for link in finger]
         summed = iter(contacts_on(c, robot.body, links, obj))
         contacts = {f: {p: next(summed) for p in PHALANX_NAMES} for f in FINGERS}
     return TruthSample(robot.world.t, robot.finger_angles(), contacts, object_pose(c, obj), robot.nut_position_m())
