@@ -143,7 +143,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from glbench.demo import run_demo
     from glbench.errors import ParameterError
 
-    for name in ("speed_rpm", "current_limit_a", "hold_s"):
+    for name in ("speed_rpm", "current_limit_a", "hold_s", "close_limit_s"):
         value = getattr(args, name)
         if not value > 0.0:
             raise ParameterError(f"--{name.replace('_', '-')}", f"must be > 0, got {value}")
@@ -154,12 +154,18 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         hold_s=args.hold_s,
         seed=args.seed,
         fidelity=args.fidelity,
+        close_limit_s=args.close_limit_s,
     )
     print(f"pick-and-lift demo: {args.arm} + GL-Robot (fidelity {args.fidelity}), cylinder r = 30 mm, 0.3 kg")
-    print(
-        f"  closed at {args.speed_rpm:.0f} rpm to a {args.current_limit_a:.1f} A current limit; "
-        f"lifted 150 mm; held {args.hold_s:.1f} s"
-    )
+    if r.close_stop == "stalled":
+        why = f"the driver stalled at its {args.current_limit_a:.1f} A limit after {r.close_s:.1f} s: the fingers hold"
+    else:
+        why = (
+            f"its {args.close_limit_s:.1f} s limit passed before the driver stalled: the fingers had not arrived "
+            "(a longer --close-limit-s, or a higher --speed-rpm)"
+        )
+    print(f"  closed at {args.speed_rpm:.0f} rpm until {why}")
+    print(f"  lifted 150 mm; held {args.hold_s:.1f} s")
     print(f"  object stayed: {'yes' if r.object_stayed else 'NO'} (lifted {r.lifted_m * 1e3:.1f} mm)")
     print(f"  grasp mode (ground truth): {r.mode}")
     for finger, phalanges in r.phalanx_normal_n.items():
@@ -281,6 +287,27 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
         for p in write_leaderboard([path], path.parent):
             print(f"wrote {p}")
+        _write_page(str(path.parent), None, traces=True)
+    return 0
+
+
+def _write_page(results: str, out: str | None, *, traces: bool) -> None:
+    import time
+
+    from glbench.report import write_html_report
+
+    print("drawing the HTML report" + (" (and closing Fig. 6's two grasps)" if traces else ""), flush=True)
+    start = time.perf_counter()
+    page = write_html_report(results, out, traces=traces)
+    print(f"wrote {page} ({page.stat().st_size / 1e3:.0f} kB, {time.perf_counter() - start:.1f} s)")
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from glbench.report.html import report_path
+
+    _output("--out", args.out, folder=True)
+    report_path(args.results)  # refused before any work
+    _write_page(args.results, args.out, traces=not args.no_traces)
     return 0
 
 
@@ -640,11 +667,19 @@ def _build_parser() -> argparse.ArgumentParser:
     objs.add_argument("--check", action="store_true", help="only report stale files; exit 1 if any")
     objs.add_argument("--list", action="store_true", help="list the object set")
     objs.set_defaults(func=_cmd_objects)
+    from glbench.demo import CLOSE_LIMIT_S
+
     demo = sub.add_parser("demo", help="pick a cylinder from the table with the arm and GL-Robot, lift it, report")
     demo.add_argument("--arm", default="ur5", help="arm from the registry (`glbench list arms`); default ur5")
     demo.add_argument("--speed-rpm", type=float, default=1500.0, help="motor speed while closing [rpm]")
     demo.add_argument("--current-limit-a", type=float, default=4.0, help="driver current limit [A]")
     demo.add_argument("--hold-s", type=float, default=2.0, help="how long to hold the lifted object [s]")
+    demo.add_argument(
+        "--close-limit-s",
+        type=float,
+        default=CLOSE_LIMIT_S,
+        help=f"the close ends when the driver stalls at its limit, or after this long [s] (default {CLOSE_LIMIT_S:g})",
+    )
     demo.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the driver's noise (>= 0)")
     demo.add_argument(
         "--fidelity",
@@ -667,6 +702,14 @@ def _build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--suite", default="quick", help="the suite (default quick)")
     _add_run_options(bench, "results/bench")
     bench.set_defaults(func=_cmd_bench)
+    page = sub.add_parser("report", help="write a run's HTML report (report.html): the paper's figures beside ours")
+    page.add_argument("results", metavar="RESULTS_DIR", help="a run's output folder (holding report.json), or the file")
+    page.add_argument("--out", default=None, help="output folder (default: beside report.json)")
+    page.add_argument(
+        "--no-traces", action="store_true", help="leave out Fig. 6's current traces (they close two grasps, ~10 s)"
+    )
+    _add_plugin_option(page)
+    page.set_defaults(func=_cmd_report)
     board = sub.add_parser("leaderboard", help="merge run reports into leaderboard.json and a Markdown table")
     board.add_argument("reports", nargs="+", metavar="REPORT", help="report.json files")
     board.add_argument("--out", default=None, help="output folder (default: the first report's)")

@@ -1,29 +1,36 @@
 """``glbench demo``: the arm picks a cylinder from the table with GL-Robot.
 
 The arm approaches from above (Pinocchio plans a straight descent), the gripper closes at
-a set motor speed until the driver's current limit, the arm lifts 150 mm and holds; the
-command then reports the ground-truth contact forces, the grasp mode, a summary of the
-driver's current trace and whether the object stayed in the hand.
+a set motor speed until the driver stalls at its current limit (the fingers have arrived
+and squeeze: read from the driver alone) or the close's time limit passes, the arm lifts
+150 mm and holds; the command then reports why the close stopped, the ground-truth
+contact forces, the grasp mode, a summary of the driver's current trace and whether the
+object stayed in the hand.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
-import numpy as np
-
-from glbench.driver import DriverCommand, MotorDriver
+from glbench.driver import DriverCommand, DriverReading, MotorDriver, rpm_to_rad_s
 from glbench.mechanism import DEFAULT_PARAMS
 from glbench.mechanism.params import GraspMode
-from glbench.robots.kinematics import ArmKinematics
-from glbench.sim.arm import ArmSim
-from glbench.sim.rig import GripperRig
-from glbench.sim.settings import settings_for
-from glbench.sim.world import World
-from glbench.trials.loop import ControlLoop
 
-__all__ = ["DemoResult", "run_demo"]
+__all__ = ["CLOSE_LIMIT_S", "CloseStop", "DemoResult", "run_demo"]
+
+CloseStop = Literal["stalled", "time_limit"]
+"""Why the close ended: the driver stalled at its current limit, or the time limit passed."""
+CLOSE_LIMIT_S = 60.0
+"""The close's default time limit [s]: from the open hand to a 60 mm cylinder at 50 rpm,
+the slowest of the paper's speeds, takes about 30 s (θ1 turns about 2°/s at 60 rpm)."""
+STALL_SPEED_SHARE = 0.05
+"""The motor counts as stalled below 5 % of the commanded speed ..."""
+STALL_CURRENT_SHARE = 0.9
+"""... with the current at 90 % of its limit or more ..."""
+STALL_S = 0.1
+"""... for 0.1 s (100 control periods): a squeeze, not a current spike."""
 
 
 @dataclass(frozen=True)
@@ -40,6 +47,8 @@ class DemoResult:
     current_hold_mean_a: float
     current_hold_std_a: float
     simulated_s: float
+    close_stop: CloseStop
+    close_s: float
 
 
 def run_demo(
@@ -54,8 +63,20 @@ def run_demo(
     lift_m: float = 0.15,
     seed: int = 0,
     fidelity: str = "linkage",
+    close_limit_s: float = CLOSE_LIMIT_S,
 ) -> DemoResult:
-    """Run the pick-and-lift demo at ``fidelity`` and return its figures."""
+    """Run the pick-and-lift demo at ``fidelity`` and return its figures. The close runs
+    until the driver stalls at ``current_limit_a`` or for ``close_limit_s`` [s].
+    """
+    import numpy as np
+
+    from glbench.robots.kinematics import ArmKinematics
+    from glbench.sim.arm import ArmSim
+    from glbench.sim.rig import GripperRig
+    from glbench.sim.settings import settings_for
+    from glbench.sim.world import World
+    from glbench.trials.loop import ControlLoop
+
     world = World(settings_for(fidelity), seed=seed)
     try:
         kin = ArmKinematics(arm, fidelity=fidelity)
@@ -76,7 +97,9 @@ def run_demo(
         loop.observers.append(
             lambda reading: (held if rig.truth().total_normal_n() > 0.0 else free).append(reading.current_a)
         )
-        loop.run(3.0)
+        stall = _Stall(speed_rpm, current_limit_a, round(STALL_S / loop.dt_s))
+        loop.observers.append(stall.observe)
+        ticks = loop.run(close_limit_s, until=lambda _: stall.stalled)
         loop.observers.clear()
         start_z = rig.truth().object_pose[0][2]  # type: ignore[index]
         for q in kin.straight_line(sim.joint_positions(), np.array([0.0, 0.0, grasp_z + lift_m])):
@@ -97,6 +120,27 @@ def run_demo(
             current_hold_mean_a=float(np.mean(held)) if held else math.nan,
             current_hold_std_a=float(np.std(held)) if held else math.nan,
             simulated_s=world.t,
+            close_stop="stalled" if stall.stalled else "time_limit",
+            close_s=ticks * loop.dt_s,
         )
     finally:
         world.close()
+
+
+class _Stall:
+    """Whether the driver has stalled at its current limit: its speed under
+    :data:`STALL_SPEED_SHARE` of the commanded one, its current at
+    :data:`STALL_CURRENT_SHARE` of the limit, for ``ticks`` readings in a row.
+    """
+
+    def __init__(self, speed_rpm: float, current_limit_a: float, ticks: int) -> None:
+        self.slow_rad_s = STALL_SPEED_SHARE * rpm_to_rad_s(speed_rpm)
+        self.high_a = STALL_CURRENT_SHARE * current_limit_a
+        self.ticks = ticks
+        self.run = 0
+        self.stalled = False
+
+    def observe(self, reading: DriverReading) -> None:
+        ok = abs(reading.velocity_rad_s) < self.slow_rad_s and reading.current_a >= self.high_a
+        self.run = self.run + 1 if ok else 0
+        self.stalled = self.stalled or self.run >= self.ticks

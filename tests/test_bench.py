@@ -3,6 +3,7 @@ counts, resuming a killed run, reports against their schema, and bad input."""
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import signal
@@ -109,6 +110,15 @@ def test_same_seed_same_report_with_one_worker_and_with_two(tmp_path):
         assert abs(t["figures"]["deviation_rate"]) < 0.25, t
     r3 = load_report(run_suite(suite, tmp_path / "w3", seed=4, workers=1, progress=None))
     assert [t["seed"] for t in r3["trials"]] != [t["seed"] for t in r1["trials"]]
+    # each finished trial gets a terminal line with its outcome and headline figures
+    lines = io.StringIO()
+    run_suite(suite, tmp_path / "w3", seed=4, workers=1, progress=lines)  # resumed: nothing to run, no line
+    assert "[" not in lines.getvalue()
+    r4 = load_report(run_suite(suite, tmp_path / "w4", seed=4, workers=1, progress=lines))
+    for t in r4["trials"]:
+        force = f"measured_force {t['figures']['measured_force_n']:.4g} N"
+        assert f"{t['task']} {t['entry']} [" in lines.getvalue() and f"]: success; {force}" in lines.getvalue()
+    assert lines.getvalue().count("\n") == len(r4["trials"]) + 1  # a line per trial over the bar, which ends
 
 
 def test_baselines_and_the_oracle_are_deterministic_across_worker_counts(tmp_path):
@@ -486,7 +496,8 @@ def test_ctrl_c_ends_a_run_with_one_line_and_the_same_command_resumes(tmp_path):
     kept = log.read_text().count("\n")
     assert proc.returncode == 130
     lines = _stderr_lines(err.replace("\r", "\n"))
-    message = [line for line in lines if not line.startswith("[")]  # the progress bar's lines aside
+    # the progress bar's lines and the finished trials' lines aside
+    message = [line for line in lines if not line.startswith(("[", "  "))]
     assert message == [f"glbench: interrupted: {kept} of 4 trials are kept in {log}; the same command resumes the run"]
     assert "Traceback" not in err and "KeyboardInterrupt" not in err
     assert 1 <= kept < 4 and not (out / "report.json").exists()

@@ -21,3 +21,24 @@ def test_demo_rejects_bad_input(capsys):
     assert "--speed-rpm" in capsys.readouterr().err
     assert main(["demo", "--arm", "scara"]) == 2
     assert "unknown arm" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "speed_rpm", [pytest.param(50.0, marks=pytest.mark.slow), 60.0, pytest.param(80.0, marks=pytest.mark.slow)]
+)
+def test_at_the_papers_speeds_the_close_runs_until_the_fingers_hold_and_lifts(speed_rpm, capsys):
+    """The paper's 50–80 rpm close from the open hand for tens of seconds: the close runs
+    until the driver stalls at its limit, not for a fixed time."""
+    assert main(["demo", "--speed-rpm", str(speed_rpm), "--fidelity", "transmission", "--hold-s", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "until the driver stalled at its 4.0 A limit" in out and "object stayed: yes" in out
+
+
+def test_a_close_that_runs_out_of_time_says_so(capsys):
+    r = run_demo(speed_rpm=60.0, hold_s=0.2, fidelity="transmission", close_limit_s=1.0)
+    assert r.close_stop == "time_limit" and r.close_s == pytest.approx(1.0)
+    assert not r.object_stayed
+    assert main(["demo", "--speed-rpm", "60", "--fidelity", "transmission", "--close-limit-s", "1"]) == 1
+    assert "limit passed before the driver stalled" in capsys.readouterr().out
+    assert main(["demo", "--close-limit-s", "0"]) == 2
+    assert "--close-limit-s" in capsys.readouterr().err

@@ -128,6 +128,9 @@ def test_make_bench_writes_a_valid_report_and_a_leaderboard_of_all_three_gripper
     assert {r["entry"].split("/")[0] for r in board["rows"]} == {"gl-robot", "robotiq-2f85-like", "parallel-jaw"}
     assert (out / "bench" / "leaderboard.md").read_text().count("\n|") >= 3
     assert (out / "mechanism.json").is_file()
+    page = (out / "bench" / "report.html").read_text()  # the HTML report, beside report.json
+    assert all(f'id="{key}"' in page for key in ("paper", "fig6", "fig9", "fig11", "fig12", "fig15", "fig16", "pick"))
+    assert 'id="absent"' not in page  # the quick suite runs every built-in kind
 
 
 def _synthetic_report(trials: list[dict]) -> dict:

@@ -213,17 +213,22 @@ def generate(
     log: Callable[[str], None] | None = None,
 ) -> Dataset:
     """Generate the sequences of ``plan`` (in its order, whatever the workers); ``log``
-    hears the progress every 100 sequences.
+    hears the progress (done, elapsed, ETA) every 100 sequences.
     """
+    import time
+
     import glbench
 
     jobs = [(s, fidelity) for s in plan]
     results: list[dict[str, Any]] = []
+    start = time.perf_counter()
 
     def done(r: dict[str, Any]) -> None:
         results.append(r)
         if log is not None and (len(results) % 100 == 0 or len(results) == len(jobs)):
-            log(f"{len(results)}/{len(jobs)} sequences")
+            elapsed = time.perf_counter() - start
+            eta = elapsed * (len(jobs) - len(results)) / len(results)
+            log(f"{len(results)}/{len(jobs)} sequences ({elapsed:.0f} s, ETA {eta:.0f} s)")
 
     if workers > 1:
         with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:

@@ -22,6 +22,7 @@ import json
 import os
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -42,6 +43,7 @@ __all__ = [
     "run_suite",
     "run_trial",
     "trial_cost",
+    "trial_line",
     "trial_seed",
 ]
 
@@ -176,26 +178,75 @@ def _checked_log(path: Path, trials: list[Trial]) -> dict[str, dict[str, Any]]:
     return finished
 
 
-class _Progress:
-    """A one-line progress bar on stderr: trials done, rate, ETA."""
+UNITS: tuple[tuple[str, str, float], ...] = (
+    ("_n", "N", 1.0),
+    ("_m", "mm", 1e3),
+    ("_deg", "°", 1.0),
+    ("_a", "A", 1.0),
+    ("_s", "s", 1.0),
+    ("_rad", "rad", 1.0),
+)
+"""How a trial line shows a figure: by its name's unit suffix, the unit and the scale."""
 
-    def __init__(self, total: int, done: int, stream: TextIO) -> None:
+
+def trial_line(record: dict[str, Any], shown: Sequence[str] | None) -> str:
+    """One finished trial in a line: task, entry, point, outcome and its figures ``shown``
+    (a kind's ``line_figures``; without them, its first three numeric figures).
+    """
+    figures = record["figures"]
+    names = list(shown) if shown is not None else [k for k, v in figures.items() if isinstance(v, (int, float))][:3]
+    parts = []
+    for name in names:
+        value = figures.get(name)
+        if value is None:
+            continue
+        if isinstance(value, str) or isinstance(value, bool):
+            parts.append(f"{name} {value}")
+            continue
+        unit, scale, label = "", 1.0, name
+        for suffix, u, k in UNITS:
+            if name.endswith(suffix):
+                unit, scale, label = f" {u}", k, name[: -len(suffix)]
+                break
+        parts.append(f"{label} {scale * float(value):.4g}{unit}")
+    point = ", ".join(f"{k}={v}" for k, v in record["point"].items())
+    shown_text = f"; {', '.join(parts)}" if parts else ""
+    return f"{record['task']} {record['entry']} [{point}]: {record['outcome']}{shown_text}"
+
+
+class _Progress:
+    """The run's terminal lines on stderr: one line per finished trial with its headline
+    figures, under a one-line progress bar (trials done, rate, ETA).
+    """
+
+    def __init__(self, total: int, done: int, stream: TextIO, shown: dict[str, Sequence[str] | None]) -> None:
         self.total, self.done, self.stream = total, done, stream
         self.start_done = done
+        self.shown = shown
         self.t0 = time.perf_counter()
+        self.bar_width = 0
 
-    def step(self) -> None:
+    def step(self, record: dict[str, Any]) -> None:
         self.done += 1
         elapsed = time.perf_counter() - self.t0
         rate = (self.done - self.start_done) / elapsed if elapsed > 0 else 0.0
         eta = (self.total - self.done) / rate if rate > 0 else float("nan")
         width = 30
         filled = round(width * self.done / self.total) if self.total else width
-        bar = "#" * filled + "-" * (width - filled)
-        self.stream.write(f"\r[{bar}] {self.done}/{self.total} trials  {rate:.2f}/s  ETA {eta:5.0f} s")
+        line = f"  {trial_line(record, self.shown.get(record['task']))}"
+        bar = (
+            f"[{'#' * filled}{'-' * (width - filled)}] {self.done}/{self.total} trials  {rate:.2f}/s  ETA {eta:5.0f} s"
+        )
+        self.stream.write(f"\r{line.ljust(self.bar_width)}\n{bar}")
+        self.bar_width = len(bar)
         if self.done == self.total:
             self.stream.write("\n")
         self.stream.flush()
+
+
+def _shown(suite: SuiteSpec) -> dict[str, Sequence[str] | None]:
+    """Each task's figures for its trial lines: its kind's ``line_figures``, if it has them."""
+    return {t.name: getattr(KINDS.get(t.kind), "line_figures", None) for t in suite.tasks}
 
 
 def run_suite(
@@ -278,7 +329,7 @@ def _run(
     trials = expand(suite, seed, fidelity)
     finished = _checked_log(log_path, trials)
     todo = [t for t in trials if t.trial_id not in finished]
-    bar = _Progress(len(trials), len(finished), progress) if progress is not None else None
+    bar = _Progress(len(trials), len(finished), progress, _shown(suite)) if progress is not None else None
     start = time.perf_counter()
     # longest first (the order trials finish in changes nothing: the report is in id order)
     todo.sort(key=lambda t: (-trial_cost(t), t.trial_id))
@@ -291,7 +342,7 @@ def _run(
                 os.fsync(log.fileno())
                 finished[record["trial_id"]] = record
                 if bar is not None:
-                    bar.step()
+                    bar.step(record)
     except KeyboardInterrupt:
         if bar is not None:
             bar.stream.write("\n")  # end the progress line

@@ -36,7 +36,8 @@ for _kind in (MaxForce(), ModeSwitch(), PickLift(), Pullout(), Ring(), SizeRange
 
 def register_kind(kind: Kind, *, replace: bool = False) -> None:
     r"""Register ``kind`` under its name (a plugin's kind). A plugin kind may carry
-    ``headlines`` (:class:`glbench.bench.leaderboard.Metric`\ s, its leaderboard columns)
-    and ``cost_s`` (a trial's rough wall time, for the runner's scheduling).
+    ``headlines`` (:class:`glbench.bench.leaderboard.Metric`\ s, its leaderboard columns),
+    ``cost_s`` (a trial's rough wall time, for the runner's scheduling) and
+    ``line_figures`` (the figure names a finished trial's terminal line shows).
     """
     KINDS.register(kind.name, kind, replace=replace)

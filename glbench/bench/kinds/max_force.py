@@ -26,6 +26,8 @@ class MaxForce:
     """
 
     name = "max-force"
+    line_figures = ("max_force_n", "current_a")
+    """The figures a finished trial's terminal line shows."""
 
     PARAMS: tuple[Param, ...] = (
         Param("direction", "choices", "", "the directions measured", choices=("normal", "radial", "axial")),

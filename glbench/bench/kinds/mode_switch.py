@@ -25,6 +25,8 @@ class ModeSwitch:
     """
 
     name = "mode-switch"
+    line_figures = ("true_switch_theta1_deg", "prediction_error_deg")
+    """The figures a finished trial's terminal line shows."""
     CONTACT_N = 0.5
     """A proximal contact counts from 0.5 N (above the solver's contact noise at first touch)."""
 

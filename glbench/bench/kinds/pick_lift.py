@@ -70,6 +70,8 @@ class PickLift:
     """
 
     name = "pick-lift"
+    line_figures = ("lifted_m", "hold_squeeze_n", "mode")
+    """The figures a finished trial's terminal line shows."""
 
     PARAMS: tuple[Param, ...] = (
         Param("lift_m", "number", "m", "how high the arm lifts the object", 0.02, 0.30, 0.15),

@@ -133,6 +133,8 @@ class Pullout:
     """
 
     name = "pullout"
+    line_figures = ("normal_force_n", "estimated_force_n", "payload_n", "payload_ratio")
+    """The figures a finished trial's terminal line shows."""
 
     PARAMS: tuple[Param, ...] = (
         Param("grasp", "choice", "", "the grasp mode pulled from", choices=("parallel", "enveloping")),

@@ -28,6 +28,8 @@ class Ring:
     """
 
     name = "ring"
+    line_figures = ("deflection_m", "ring_force_n", "estimated_force_n")
+    """The figures a finished trial's terminal line shows."""
 
     PARAMS: tuple[Param, ...] = (
         Param("set_force_n", "numbers", "N", "the set forces (within the ring's calibration)", 5.0, 100.0),

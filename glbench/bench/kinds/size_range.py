@@ -23,6 +23,8 @@ class SizeRange:
     """
 
     name = "size-range"
+    line_figures = ("size_m", "held_mode", "payload_n")
+    """The figures a finished trial's terminal line shows."""
 
     PARAMS: tuple[Param, ...] = (
         Param("sizes_m", "numbers", "m", "the printed plates' thicknesses (parallel)", 0.001, 0.14),

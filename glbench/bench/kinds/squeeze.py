@@ -36,6 +36,8 @@ class Squeeze:
     """
 
     name = "squeeze"
+    line_figures = ("measured_force_n", "estimated_force_n", "deviation_n")
+    """The figures a finished trial's terminal line shows."""
 
     PARAMS: tuple[Param, ...] = (
         Param("grasp", "choice", "", "parallel (the force sensor) or enveloping (the multi-point set-up)",

@@ -1,0 +1,107 @@
+"""A run report seen by task kind: which tasks ran, and their trials, filtered by entry,
+grasp and outcome — what the paper comparison and the plots read.
+
+The report's trials are plain JSON (``glbench.bench.report``); a trial's grasp is in its
+point where the kind varies it (pull-out, size range) and in its task's parameters where
+the task fixes it (squeeze).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["HEADLINE_ENTRY", "RunView", "TaskRun", "Trial", "figure", "reference_entry"]
+
+HEADLINE_ENTRY = "gl-robot/ms-lstm/force-feedback"
+"""GL-Robot as the paper runs it: the MS-LSTM estimator closing the force loop."""
+
+Trial = dict[str, Any]
+"""One trial record of a report (``report.schema.json``: ``trials`` items)."""
+
+
+def reference_entry(gripper: str) -> str:
+    """``gripper``'s reference entry (:func:`glbench.bench.entries.reference_entry`)."""
+    from glbench.bench.entries import reference_entry as reference
+
+    return reference(gripper)
+
+
+def figure(trial: Trial, name: str) -> float | None:
+    """Trial figure ``name`` as a float, or None where the trial has none (or a text)."""
+    value = trial["figures"].get(name)
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
+@dataclass(frozen=True)
+class TaskRun:
+    """One task of a run: its spec and its trials."""
+
+    name: str
+    kind: str
+    version: int
+    params: Mapping[str, Any]
+    trials: tuple[Trial, ...]
+
+    def grasp(self, trial: Trial) -> str | None:
+        """The grasp a trial of this task was made in (``parallel``, ``enveloping``), if stated."""
+        grasp = trial["point"].get("grasp", self.params.get("grasp"))
+        return str(grasp) if grasp is not None else None
+
+
+class RunView:
+    """The tasks and trials of one run report, by kind."""
+
+    def __init__(self, report: Mapping[str, Any]) -> None:
+        self.report = report
+        by_task: dict[str, list[Trial]] = {}
+        for t in report["trials"]:
+            by_task.setdefault(t["task"], []).append(t)
+        self.tasks = tuple(
+            TaskRun(t["name"], t["kind"], int(t["version"]), t["params"], tuple(by_task.get(t["name"], ())))
+            for t in report["tasks"]
+        )
+
+    @property
+    def kinds(self) -> set[str]:
+        """The task kinds in the run."""
+        return {t.kind for t in self.tasks}
+
+    def of_kind(self, kind: str) -> list[TaskRun]:
+        """The run's tasks of ``kind``, in the report's order."""
+        return [t for t in self.tasks if t.kind == kind]
+
+    def trials(
+        self,
+        kind: str,
+        *,
+        entry: str | Callable[[str], bool] | None = None,
+        grasp: str | None = None,
+        outcomes: Sequence[str] | None = None,
+        where: Callable[[Trial], bool] | None = None,
+    ) -> list[Trial]:
+        """Trials of the run's tasks of ``kind``: of ``entry`` (a name or a test on it), made
+        in ``grasp``, ending in one of ``outcomes``, and passing ``where`` (each if given).
+        """
+        out = []
+        for task in self.of_kind(kind):
+            for t in task.trials:
+                if isinstance(entry, str) and t["entry"] != entry:
+                    continue
+                if callable(entry) and not entry(t["entry"]):
+                    continue
+                if grasp is not None and task.grasp(t) != grasp:
+                    continue
+                if outcomes is not None and t["outcome"] not in outcomes:
+                    continue
+                if where is not None and not where(t):
+                    continue
+                out.append(t)
+        return out
+
+    def has(self, kind: str, grasp: str | None = None) -> bool:
+        """Whether the run holds a task of ``kind`` (with trials in ``grasp``, if given)."""
+        if grasp is None:
+            return any(True for _ in self.of_kind(kind))
+        return bool(self.trials(kind, grasp=grasp))
