@@ -265,6 +265,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             backend_name=args.backend,
             address=args.address,
             model=args.model,
+            traces=args.traces,
         )
     except RunInterrupted as stop:
         print(
@@ -643,6 +644,11 @@ def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
         help="the MS-LSTM model file the ms-lstm entries load (default: the shipped one; `glbench sensing train`)",
     )
     parser.add_argument(
+        "--traces",
+        action="store_true",
+        help="store each trial's time series in OUT/traces/<trial_id>.parquet (README: Trial traces)",
+    )
+    parser.add_argument(
         "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"
     )
     parser.add_argument(
@@ -720,7 +726,7 @@ def _build_parser() -> argparse.ArgumentParser:
     cal.set_defaults(func=_cmd_calibrate)
     sensing = sub.add_parser("sensing", help="the MS-LSTM estimator: generate its dataset, train it")
     ssub = sensing.add_subparsers(dest="sensing_command", required=True)
-    ds = ssub.add_parser("dataset", help="generate a sensing dataset in the simulator (.npz)")
+    ds = ssub.add_parser("dataset", help="generate a sensing dataset in the simulator (Parquet)")
     ds.add_argument("--set", choices=("lstm", "compensation", "test"), default="lstm", help="which set (default lstm)")
     ds.add_argument("--family", choices=("family", "held_out"), default="family", help="the cylinders (default family)")
     ds.add_argument(
@@ -734,11 +740,11 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     ds.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the randomisation (default 0)")
     ds.add_argument("--workers", type=_positive_int, default=1, help="processes (default 1)")
-    ds.add_argument("--out", required=True, help="output .npz path")
+    ds.add_argument("--out", required=True, help="output path (a Parquet file, .parquet)")
     ds.set_defaults(func=_cmd_sensing_dataset)
     tr = ssub.add_parser("train", help="train the MS-LSTM's LSTM and fit its compensation; write the model file")
-    tr.add_argument("--lstm-set", required=True, help="the LSTM set (.npz from `glbench sensing dataset`)")
-    tr.add_argument("--compensation-set", required=True, help="the compensation set (.npz)")
+    tr.add_argument("--lstm-set", required=True, help="the LSTM set (.parquet from `glbench sensing dataset`)")
+    tr.add_argument("--compensation-set", required=True, help="the compensation set (.parquet)")
     tr.add_argument("--out", default="assets/sensing/ms_lstm.pt", help="the model file (default: the shipped one)")
     tr.add_argument("--hidden", type=_positive_int, default=16, help="LSTM units (default 16)")
     tr.add_argument("--epochs", type=_positive_int, default=12, help="passes over the LSTM set (default 12)")
@@ -758,7 +764,7 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     tr.set_defaults(func=_cmd_sensing_train)
     ev = ssub.add_parser("evaluate", help="the switch angle errors of a model on a dataset, by speed and overall")
-    ev.add_argument("dataset", help="a dataset (.npz from `glbench sensing dataset`)")
+    ev.add_argument("dataset", help="a dataset (.parquet from `glbench sensing dataset`)")
     ev.add_argument("--model", default=None, help="the model file (default: the shipped one)")
     ev.set_defaults(func=_cmd_sensing_evaluate)
     desc = sub.add_parser("describe", help="a task kind's parameters (unit, range, default), or a task's values")

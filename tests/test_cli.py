@@ -69,10 +69,13 @@ def test_validate_quick_writes_its_figures(tmp_path, capsys):
         (["bench", "--workers", "0"], "--workers"),
         (["run", "squeeze-quick", "--seed", "-1"], "--seed"),
         (["demo", "--seed", "-1"], "--seed"),
-        (["sensing", "dataset", "--per-object", "0", "--out", "d.npz"], "--per-object"),
-        (["sensing", "dataset", "--workers", "0", "--out", "d.npz"], "--workers"),
-        (["sensing", "dataset", "--speeds-rpm", "0", "--out", "d.npz"], "--speeds-rpm"),
-        (["sensing", "train", "--lstm-set", "a.npz", "--compensation-set", "b.npz", "--epochs", "0"], "--epochs"),
+        (["sensing", "dataset", "--per-object", "0", "--out", "d.parquet"], "--per-object"),
+        (["sensing", "dataset", "--workers", "0", "--out", "d.parquet"], "--workers"),
+        (["sensing", "dataset", "--speeds-rpm", "0", "--out", "d.parquet"], "--speeds-rpm"),
+        (
+            ["sensing", "train", "--lstm-set", "a.parquet", "--compensation-set", "b.parquet", "--epochs", "0"],
+            "--epochs",
+        ),
         (["run", "squeeze-quick", "--address", "127.0.0.1:6379"], "--address"),
     ],
 )
@@ -85,7 +88,7 @@ def test_an_empty_or_zero_option_exits_2_naming_it(argv, option, tmp_path, capsy
     assert code == 2
     last = capsys.readouterr().err.strip().splitlines()[-1]
     assert "error" in last and option in last
-    assert not (tmp_path / "out").exists() and not (tmp_path / "d.npz").exists()
+    assert not (tmp_path / "out").exists() and not (tmp_path / "d.parquet").exists()
 
 
 @pytest.mark.parametrize(
@@ -97,7 +100,7 @@ def test_an_empty_or_zero_option_exits_2_naming_it(argv, option, tmp_path, capsy
         ["run", "squeeze-quick", "--out", "{blocker}/run"],
         ["leaderboard", "r.json", "--out", "{blocker}"],
         ["sensing", "dataset", "--out", "{folder}"],
-        ["sensing", "train", "--lstm-set", "a.npz", "--compensation-set", "b.npz", "--out", "{blocker}/m.pt"],
+        ["sensing", "train", "--lstm-set", "a.parquet", "--compensation-set", "b.parquet", "--out", "{blocker}/m.pt"],
     ],
 )
 def test_an_output_path_that_cannot_be_written_is_refused_before_any_work(argv, tmp_path, capsys):

@@ -28,7 +28,7 @@ def tiny_set(tmp_path_factory):
     read back."""
     plan = plan_sequences(["cylinder_switch_36deg", "cylinder_switch_54deg"], [55.0, 75.0], 1, seed=7)
     plan += [SequenceSpec(BLOCK, 65.0, 11), SequenceSpec(BLOCK, 65.0, 12)]
-    path = tmp_path_factory.mktemp("data") / "tiny.npz"
+    path = tmp_path_factory.mktemp("data") / "tiny.parquet"
     generate(plan).save(path)
     return load_dataset(path)
 
@@ -71,6 +71,18 @@ def test_the_dataset_is_reproducible_from_its_seed(tiny_set):
     assert again.sequences[0] == tiny_set.sequences[0]
 
 
+def test_a_dataset_is_parquet_with_the_traces_driver_columns(tiny_set, tmp_path):
+    from glbench.columnar import DRIVER_COLUMNS, read_parquet
+
+    tiny_set.save(tmp_path / "again.parquet")
+    columns, facts = read_parquet(tmp_path / "again.parquet")
+    assert list(columns) == [*DRIVER_COLUMNS, "sequence", "label"]
+    assert facts["sequences"] == tiny_set.sequences and facts["meta"]["format"] == 2
+    assert load_dataset(tmp_path / "again.parquet").digest() == tiny_set.digest()  # read back exactly
+    tiny_set.save(tmp_path / "twice.parquet")
+    assert (tmp_path / "twice.parquet").read_bytes() == (tmp_path / "again.parquet").read_bytes()  # no timestamp
+
+
 def test_bad_dataset_plans_are_refused():
     with pytest.raises(ParameterError, match="speeds_rpm"):
         plan_sequences(["cylinder_switch_30deg"], [5.0], 1, 0)
@@ -79,9 +91,9 @@ def test_bad_dataset_plans_are_refused():
 
 
 def test_an_unreadable_dataset_names_the_file(tmp_path):
-    bad = tmp_path / "x.npz"
+    bad = tmp_path / "x.parquet"
     bad.write_bytes(b"not a zip")
-    with pytest.raises(ParameterError, match=r"x\.npz"):
+    with pytest.raises(ParameterError, match=r"x\.parquet"):
         load_dataset(bad)
 
 

@@ -17,6 +17,7 @@ from glbench.cli import main
 from glbench.report import render_report, write_html_report
 from glbench.report.html import KIND_TITLES
 from glbench.report.paper import PAPER_ROWS, compare
+from glbench.report.traces import traces_from_run
 from glbench.report.view import HEADLINE_ENTRY, RunView
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -27,10 +28,11 @@ SMALL_ENTRIES = (HEADLINE_ENTRY, "gl-robot/model/current-limit", "robotiq-2f85-l
 
 @pytest.fixture(scope="module")
 def small_run(tmp_path_factory) -> Path:
-    """A small run: the quick mode-switch, squeeze and max-force tasks on three entries."""
+    """A small run with its traces: the quick mode-switch, squeeze and max-force tasks on
+    three entries."""
     tasks = tuple(load_task(str(ROOT / "tasks" / f"{name}.toml")) for name in SMALL_TASKS)
     suite = SuiteSpec("small", tasks, entries=SMALL_ENTRIES)
-    return run_suite(suite, tmp_path_factory.mktemp("small"), seed=0, workers=1, progress=None).parent
+    return run_suite(suite, tmp_path_factory.mktemp("small"), seed=0, workers=2, progress=None, traces=True).parent
 
 
 def _squeeze_report(deviations_n: list[float]) -> dict:
@@ -84,6 +86,16 @@ def test_the_page_holds_every_section_and_leaves_out_what_did_not_run(small_run)
     assert page == render_report(_load(small_run))  # the same report, the same page
 
 
+def test_fig6_draws_the_runs_own_traces_where_it_stored_them(small_run):
+    parallel, enveloping = traces_from_run(small_run, _load(small_run))
+    assert "squeeze-quick" in parallel.label and "mode-switch-quick" in enveloping.label
+    assert all("this run's trace" in tr.label for tr in (parallel, enveloping))
+    assert parallel.true_switch_s is None  # a pinch on the sensor: no proximal contact
+    assert enveloping.true_switch_s is not None and 0.5 < enveloping.true_switch_s < 3.0
+    assert len(enveloping.t_s) == len(enveloping.current_a) == len(enveloping.enveloping) > 1000
+    assert max(enveloping.current_a) > 2 * min(enveloping.current_a[:200])  # the wrap's current rise
+
+
 def test_glbench_report_writes_the_page_and_refuses_bad_paths_first(small_run, tmp_path, capsys):
     assert main(["report", str(tmp_path / "nothing")]) == 2
     assert "holds no report.json" in capsys.readouterr().err
@@ -103,7 +115,7 @@ def test_the_report_renders_in_headless_chromium(small_run, tmp_path):
         pytest.skip("Debian's chromium is not installed (apt-get install chromium)")
     from playwright.sync_api import sync_playwright
 
-    page_path = write_html_report(small_run, tmp_path)  # with Fig. 6's closings
+    page_path = write_html_report(small_run, tmp_path)  # Fig. 6 from the run's own traces
     problems: list[str] = []
     with sync_playwright() as pw:
         browser = pw.chromium.launch(

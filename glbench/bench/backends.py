@@ -46,6 +46,9 @@ class BackendOptions:
             them before its first trial.
         model: the MS-LSTM model file the ``ms-lstm`` entries load (``None``: the
             shipped one); each worker uses it.
+        traces: whether each trial records its trace (a record then carries it, as
+            Parquet bytes under :data:`~glbench.bench.trial.TRACE_KEY`, back to the
+            runner, which writes it where the run's report goes).
     """
 
     fidelity: str
@@ -53,6 +56,7 @@ class BackendOptions:
     address: str | None
     plugins: tuple[str, ...]
     model: str | None = None
+    traces: bool = False
 
 
 class Session(Protocol):
@@ -83,7 +87,7 @@ def _run(trial: Trial, options: BackendOptions) -> Record:
         from glbench.sensing.ms_lstm import use_model
 
         use_model(options.model)  # read once per worker (cached), then only looked up
-    return run_trial(trial, options.fidelity)
+    return run_trial(trial, options.fidelity, traces=options.traces)
 
 
 def _leave_interrupts_to_the_runner() -> None:

@@ -4,8 +4,8 @@ training and its compensation fit.
 
 One *sequence* is GL-Robot closing at a constant motor speed on a cylinder held by its
 fixture, from a little before the switch to :data:`POST_S` after the first contact.
-Stored per tick: what the driver reports (time, current, encoder — the only inputs the
-estimator will see) and the label the paper gives each step: parallel (0)
+Stored per tick: what the driver reports (time, current, encoder, encoder speed — the
+only inputs the estimator will see) and the label the paper gives each step: parallel (0)
 until the true θ1 reaches the object's critical angle, enveloping (1) from then on. The
 critical angle is where the simulated grasp switches — θ1 at the first proximal
 contact above :data:`CONTACT_N` (ground truth: it lives here, in ``bench``; ``sensing``
@@ -156,6 +156,7 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
         t: list[float] = []
         current: list[float] = []
         encoder: list[float] = []
+        velocity: list[float] = []
         contact_index: int | None = None  # the first proximal contact: the switch
         touch_index: int | None = None  # the first contact of any phalanx
         critical: float | None = None
@@ -166,6 +167,7 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
             t.append(reading.t)
             current.append(reading.current_a)
             encoder.append(reading.encoder_rad)
+            velocity.append(reading.velocity_rad_s)
             if touch_index is None or contact_index is None:
                 truth = rig.truth()  # type: ignore[attr-defined]
                 if (
@@ -196,6 +198,7 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
         "t": np.asarray(t),
         "current_a": np.asarray(current),
         "encoder_rad": np.asarray(encoder),
+        "velocity_rad_s": np.asarray(velocity),
         "label": labels,
     }
 
@@ -240,7 +243,7 @@ def generate(
     lengths = [len(r["t"]) for r in results]
     arrays: dict[str, NDArray[Any]] = {
         k: np.concatenate([r[k] for r in results]) if results else np.zeros(0)
-        for k in ("t", "current_a", "encoder_rad", "label")
+        for k in ("t", "current_a", "encoder_rad", "velocity_rad_s", "label")
     }
     arrays["offsets"] = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
     facts = (

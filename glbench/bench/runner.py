@@ -30,13 +30,15 @@ from glbench.bench.backends import Backend, BackendOptions, backend
 from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import SuiteSpec
-from glbench.bench.trial import COST, Trial, non_finite, run_trial, trial_cost
+from glbench.bench.trial import COST, TRACE_KEY, Trial, non_finite, run_trial, trial_cost
 from glbench.errors import GLBenchError, ParameterError
+from glbench.io import dumps_json, write_atomic
 
 __all__ = [
     "COST",
     "LOG_NAME",
     "RUN_NAME",
+    "TRACES_DIR",
     "RunInterrupted",
     "Trial",
     "expand",
@@ -49,6 +51,7 @@ __all__ = [
 
 LOG_NAME = "trials.jsonl"
 RUN_NAME = "run.json"
+TRACES_DIR = "traces"
 
 
 class RunError(GLBenchError):
@@ -260,6 +263,7 @@ def run_suite(
     backend_name: str = "local",
     address: str | None = None,
     model: str | os.PathLike[str] | None = None,
+    traces: bool = False,
 ) -> Path:
     """Run ``suite`` into ``out_dir`` (resuming what is there) and write its report;
     returns the report's path. The trials run on backend ``backend_name``
@@ -267,7 +271,9 @@ def run_suite(
     processes, default all cores; ``ray``, Ray tasks on the cluster at ``address``, or
     on a Ray instance started for the run, ``workers`` in flight at most); the report is
     the same for every backend. ``model`` is the MS-LSTM model file the ``ms-lstm``
-    entries load (default: the shipped one); the run records its SHA-256.
+    entries load (default: the shipped one); the run records its SHA-256. With
+    ``traces``, each trial's trace is written to ``out_dir/traces/<trial_id>.parquet``
+    (:mod:`glbench.trials.trace`) before its record is logged.
 
     Raises:
         ParameterError: for a bad worker count, fidelity or backend.
@@ -283,7 +289,9 @@ def run_suite(
     open_backend = backend(backend_name)
     with using_model(model) as model_path:  # read and checked before any work
         plugins = tuple(loaded_plugins())
-        options = BackendOptions(fidelity, workers, address, plugins, None if model is None else str(model_path))
+        options = BackendOptions(
+            fidelity, workers, address, plugins, None if model is None else str(model_path), traces=traces
+        )
         return _run(suite, Path(out_dir), seed, open_backend, options, progress)
 
 
@@ -309,6 +317,8 @@ def _run(
         "tasks": [t.to_dict() for t in suite.tasks],
         "model_sha256": load_model().sha256,
     }
+    if options.traces:
+        run_info["traces"] = True  # a run with traces is not resumed without them, nor the reverse
     run_path = out / RUN_NAME
     log_path = out / LOG_NAME
     if not run_path.exists() and log_path.exists() and log_path.stat().st_size > 0:
@@ -323,8 +333,6 @@ def _run(
                 f"{out} holds a different run (suite, seed, fidelity, task specs or model differ); use another --out"
             )
     else:
-        from glbench.io import dumps_json, write_atomic
-
         write_atomic(run_path, dumps_json(run_info))
     trials = expand(suite, seed, fidelity)
     finished = _checked_log(log_path, trials)
@@ -337,6 +345,9 @@ def _run(
         with open_backend(options) as session, open(log_path, "a") as log:
             n_workers = session.slots
             for record in session.map(todo):
+                trace = record.pop(TRACE_KEY, None)
+                if trace is not None:  # before the log line: a logged trial has its trace
+                    write_atomic(out / TRACES_DIR / f"{record['trial_id']}.parquet", trace)
                 log.write(_canonical(record) + "\n")
                 log.flush()
                 os.fsync(log.fileno())

@@ -14,7 +14,12 @@ from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import TaskSpec
 
-__all__ = ["COST", "Trial", "finite_or_invalid", "non_finite", "run_trial", "trial_cost"]
+__all__ = ["COST", "TRACE_KEY", "Trial", "finite_or_invalid", "non_finite", "run_trial", "trial_cost"]
+
+TRACE_KEY = "_trace"
+"""The record key under which a traced trial's trace travels to the runner (Parquet
+bytes; the runner writes it to ``traces/<trial_id>.parquet`` and logs the record without
+it)."""
 
 
 @dataclass(frozen=True)
@@ -38,26 +43,37 @@ class Trial:
         }  # fmt: skip
 
 
-def run_trial(trial: Trial, fidelity: str = "transmission") -> dict[str, Any]:
+def run_trial(trial: Trial, fidelity: str = "transmission", *, traces: bool = False) -> dict[str, Any]:
     """Run one trial at ``fidelity``: its log record (what ``trials.jsonl`` holds). Any
-    exception becomes the trial's recorded error.
+    exception becomes the trial's recorded error. With ``traces``, the trial's control
+    loops record its trace (:mod:`glbench.trials.trace`), and the record carries it as
+    Parquet bytes under :data:`TRACE_KEY`.
     """
+    from contextlib import nullcontext
+
+    from glbench.trials.trace import recording
+
     start = time.perf_counter()
     outcome: str  # a kind's Outcome, or "error"
-    try:
-        entry = parse_entry(trial.entry)
-        result = KINDS[trial.task.kind].run(trial.task.params, trial.point, trial.seed, fidelity, entry)
-        outcome, figures, error = result.outcome, result.figures, None
-    except Exception as exc:  # a trial that raises is recorded, and the run goes on
-        outcome, figures, error = "error", {}, f"{type(exc).__name__}: {exc}"
+    with recording() if traces else nullcontext() as recorder:
+        try:
+            entry = parse_entry(trial.entry)
+            result = KINDS[trial.task.kind].run(trial.task.params, trial.point, trial.seed, fidelity, entry)
+            outcome, figures, error = result.outcome, result.figures, None
+        except Exception as exc:  # a trial that raises is recorded, and the run goes on
+            outcome, figures, error = "error", {}, f"{type(exc).__name__}: {exc}"
     outcome, figures = finite_or_invalid(outcome, figures)
-    return {
+    record = {
         **trial.identity(),
         "outcome": outcome,
         "figures": figures,
         "error": error,
         "wall_s": time.perf_counter() - start,
     }
+    if recorder is not None:
+        facts = {**trial.identity(), "fidelity": fidelity, "kind": trial.task.kind, "outcome": outcome}
+        record[TRACE_KEY] = recorder.parquet_bytes(facts)
+    return record
 
 
 COST = {

@@ -209,9 +209,10 @@ def _experiments(view: Any, traces: Sequence[Any] | None) -> str:
                 _img(
                     "fig6",
                     "Current while closing, parallel and enveloping (the paper's Fig. 6)",
-                    "the driver's current while GL-Robot's headline entry closes on a block and on a graded "
-                    "cylinder (closed again for this report at the run's seed and fidelity; per-trial traces are "
-                    "not stored); shaded: the estimator's enveloping ticks",
+                    "the driver's current while GL-Robot's headline entry closes in parallel mode and onto a "
+                    "graded cylinder (the run's own traces where it stored them with --traces; otherwise two "
+                    "closings simulated for this page at the run's seed and fidelity, as each panel's title says); "
+                    "shaded: the estimator's enveloping ticks",
                     png(draw_switch_traces(traces)),
                 )
             )
@@ -310,7 +311,8 @@ def write_html_report(
 ) -> Path:
     """Read the run report in ``results`` (a folder holding ``report.json``, or the file)
     and write :data:`REPORT_NAME` into ``out_dir`` (default: beside the report),
-    atomically; with ``traces``, Fig. 6's two closings are simulated for it.
+    atomically; with ``traces``, Fig. 6 draws the run's stored traces, or two closings
+    simulated for it (:mod:`glbench.report.traces`).
 
     Raises:
         ReportPageError: if ``results`` holds no report.
@@ -323,10 +325,11 @@ def write_html_report(
     report = load_report(path)
     closings = None
     if traces:
-        switch = next((t for t in report["tasks"] if t["kind"] == "mode-switch"), None)
-        if switch is not None:
-            from glbench.report.traces import switch_traces
+        from glbench.report.traces import switch_traces, traces_from_run
 
+        switch = next((t for t in report["tasks"] if t["kind"] == "mode-switch"), None)
+        closings = traces_from_run(path.parent, report)
+        if closings is None and switch is not None:
             closings = switch_traces(switch["params"], int(report["seed"]), str(report["fidelity"]))
     page = render_report(report, source=str(path), traces=closings)
     out = Path(out_dir) if out_dir is not None else path.parent

@@ -313,7 +313,7 @@ def draw_switch_traces(traces: Sequence[SwitchTrace]) -> Figure:
             ax.axvline(tr.detected_s, color="C3", lw=1.0, label="detected switch")
         elif tr.true_switch_s is not None:
             ax.text(0.99, 0.05, "switch not detected", transform=ax.transAxes, ha="right", fontsize=8, color="C3")
-        ax.set_title(tr.label, fontsize=9)
+        ax.set_title(tr.label, fontsize=8)
         ax.set_ylabel("current [A]")
         ax.legend(fontsize=7, loc="upper left")
     axes[-1].set_xlabel("time [s]")

@@ -1,22 +1,25 @@
-"""The current traces of the paper's Fig. 6, closed again for the report: GL-Robot
-pinching a block (parallel throughout) and closing through the switch onto a graded
-cylinder (enveloping), each on the headline entry at the run's mode-switch task's speed,
-set force, seed and fidelity.
+"""The current traces of the paper's Fig. 6: GL-Robot closing in parallel mode and
+closing through the switch onto a graded cylinder (enveloping), each on the headline
+entry.
 
-A run's report does not keep per-trial time series, so the report closes these two grasps
-itself (2 × :data:`RUN_S` of simulated time). The trace holds what the driver
-reports and what the estimator said (the estimate's mode), and the ground-truth first
-proximal contact (the true switch) for comparison; the true switch is read from the
-simulator here, in the report, never by the estimator.
+Where the run stored its trials' traces (``glbench run --traces``), they are the run's
+own: the headline entry's first parallel squeeze and its first mode-switch closing
+(:func:`traces_from_run`). Otherwise the report closes two grasps itself
+(:func:`switch_traces`: a block pinch and the mode-switch task's first cylinder, at its
+speed and set force and the run's seed and fidelity; 2 × :data:`RUN_S` of simulated
+time). A trace holds what the driver reported and what the estimator said (the
+estimate's mode), and the ground-truth first proximal contact (the true switch) for
+comparison; the true switch is read from the simulator, never by the estimator.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
-__all__ = ["OPEN_DEG", "PINCH_THETA1_DEG", "RUN_S", "SwitchTrace", "switch_traces"]
+__all__ = ["OPEN_DEG", "PINCH_THETA1_DEG", "RUN_S", "SwitchTrace", "switch_traces", "traces_from_run"]
 
 OPEN_DEG = 3.0
 """Both closings start 3° of θ1 before their contact, as the mode-switch kind's: about
@@ -35,7 +38,7 @@ class SwitchTrace:
     """One closing's trace.
 
     Attributes:
-        label: what was grasped, and how.
+        label: what was grasped, and how (and where the trace comes from).
         t_s: tick times [s].
         current_a: the driver's current [A].
         enveloping: per tick, whether the estimator said ``enveloping``.
@@ -115,3 +118,46 @@ def _close(bench: Any, label: str, force_n: float, speed_rpm: float) -> SwitchTr
         None if detected is None else detected - t0,
         None if true_switch is None or math.isnan(true_switch) else true_switch - t0,
     )
+
+
+def traces_from_run(results: Path, report: dict[str, Any]) -> list[SwitchTrace] | None:
+    """Fig. 6's two closings from the run's stored traces (``results/traces``): the
+    headline entry's first parallel squeeze and first mode-switch closing; None unless
+    the run stored both.
+    """
+    import numpy as np
+
+    from glbench.columnar import read_parquet
+    from glbench.report.view import HEADLINE_ENTRY, RunView
+
+    view = RunView(report)
+    chosen = [
+        ("parallel", view.trials("squeeze", entry=HEADLINE_ENTRY, grasp="parallel")),
+        ("enveloping", view.trials("mode-switch", entry=HEADLINE_ENTRY)),
+    ]
+    out = []
+    for mode, trials in chosen:
+        paths = [results / "traces" / f"{t['trial_id']}.parquet" for t in trials]
+        found = next(((t, p) for t, p in zip(trials, paths, strict=True) if p.is_file()), None)
+        if found is None:
+            return None
+        trial, path = found
+        columns, _ = read_parquet(path)
+        rows = columns["loop"] == columns["loop"].max()  # the closing's loop (a set-up may come first)
+        t = columns["t"][rows]
+        enveloping = columns["estimate_mode"][rows] == "enveloping"
+        zero = np.zeros(len(columns["t"]))
+        proximal = np.maximum(columns.get("r_proximal_normal_n", zero), columns.get("l_proximal_normal_n", zero))
+        touched = np.flatnonzero(proximal[rows] > CONTACT_N)
+        point = ", ".join(f"{k} {v}" for k, v in trial["point"].items())
+        out.append(
+            SwitchTrace(
+                f"{mode}: {trial['task']} ({point}), this run's trace",
+                tuple(float(v - t[0]) for v in t),
+                tuple(float(v) for v in columns["current_a"][rows]),
+                tuple(bool(v) for v in enveloping),
+                float(t[np.argmax(enveloping)] - t[0]) if enveloping.any() else None,
+                float(t[touched[0]] - t[0]) if touched.size else None,
+            )
+        )
+    return out

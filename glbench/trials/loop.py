@@ -18,6 +18,7 @@ from glbench.control import Controller
 from glbench.driver.types import DriverCommand, DriverReading
 from glbench.sensing.base import Estimate, Estimator
 from glbench.sim.world import World
+from glbench.trials.trace import active_recorder
 
 __all__ = ["ControlLoop", "Rig"]
 
@@ -79,6 +80,7 @@ class ControlLoop:
         self.before_step: list[Callable[[], None]] = []
         self.observers: list[Callable[[DriverReading], None]] = []
         self.dt_s = rig.world.settings.timestep_s
+        self._trace = active_recorder()  # a trial recorded with its trace (``glbench run --traces``)
 
     def steps(self, duration_s: float) -> int:
         """The control ticks in ``duration_s`` [s]."""
@@ -97,6 +99,8 @@ class ControlLoop:
         self.reading = self.rig.tick(self.command)
         for observe in self.observers:
             observe(self.reading)
+        if self._trace is not None:
+            self._trace.record(self)
         return self.reading
 
     def run(self, duration_s: float, until: Callable[[int], bool] | None = None) -> int:
