@@ -147,6 +147,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         value = getattr(args, name)
         if not value > 0.0:
             raise ParameterError(f"--{name.replace('_', '-')}", f"must be > 0, got {value}")
+    if args.video is not None:
+        from glbench.trials.film import VIDEO_SUFFIXES
+
+        if Path(args.video).suffix.lower() not in VIDEO_SUFFIXES:
+            raise ParameterError("--video", f"must end in {' or '.join(VIDEO_SUFFIXES)}, got {args.video!r}")
+        _output("--video", args.video)
     r = run_demo(
         arm=args.arm,
         speed_rpm=args.speed_rpm,
@@ -155,6 +161,8 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         seed=args.seed,
         fidelity=args.fidelity,
         close_limit_s=args.close_limit_s,
+        video=args.video,
+        gui=args.gui,
     )
     print(f"pick-and-lift demo: {args.arm} + GL-Robot (fidelity {args.fidelity}), cylinder r = 30 mm, 0.3 kg")
     if r.close_stop == "stalled":
@@ -173,10 +181,16 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         print(f"  {'right' if finger == 'r' else 'left'} finger normal forces: {forces}")
     print(f"  total normal force {r.total_normal_n:.1f} N")
     print(
+        f"  grip force: estimated {r.estimated_force_n:.1f} N by ms-lstm (watching the driver, not driving the close), "
+        f"true {r.true_grip_n:.1f} N (mean of the fingers)"
+    )
+    print(
         f"  driver current: free closing {r.current_free_mean_a:.2f} ± {r.current_free_std_a:.2f} A, "
         f"in contact {r.current_hold_mean_a:.2f} ± {r.current_hold_std_a:.2f} A"
     )
     print(f"  simulated {r.simulated_s:.1f} s")
+    if r.video is not None:
+        print(f"wrote {r.video} ({r.frames} frames, {r.video.stat().st_size / 1e3:.0f} kB)")
     return 0 if r.object_stayed else 1
 
 
@@ -240,6 +254,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.address is not None and args.backend != "ray":
         raise ParameterError("--address", "names a Ray cluster: give it with --backend ray")
     _output("--out", args.out, folder=True)
+    videos = None if args.video is None else Path(args.video or Path(args.out) / "videos")
+    if videos is not None:
+        _output("--video", str(videos), folder=True)
     suite = resolve(args.name)
     if args.entries is not None:
         import dataclasses
@@ -266,6 +283,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             address=args.address,
             model=args.model,
             traces=args.traces,
+            video_dir=videos,
         )
     except RunInterrupted as stop:
         print(
@@ -649,6 +667,14 @@ def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
         help="store each trial's time series in OUT/traces/<trial_id>.parquet (README: Trial traces)",
     )
     parser.add_argument(
+        "--video",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="DIR",
+        help="film each trial offscreen into DIR/<trial_id>.gif (default DIR: OUT/videos)",
+    )
+    parser.add_argument(
         "--fidelity", choices=("linkage", "transmission"), default="transmission", help="GL-Robot's physics"
     )
     parser.add_argument(
@@ -686,6 +712,13 @@ def _build_parser() -> argparse.ArgumentParser:
         default=CLOSE_LIMIT_S,
         help=f"the close ends when the driver stalls at its limit, or after this long [s] (default {CLOSE_LIMIT_S:g})",
     )
+    demo.add_argument(
+        "--video",
+        metavar="FILE",
+        default=None,
+        help="film the pick offscreen into FILE (.gif, or .mp4: the video extra)",
+    )
+    demo.add_argument("--gui", action="store_true", help="watch in PyBullet's GUI (needs a display)")
     demo.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the driver's noise (>= 0)")
     demo.add_argument(
         "--fidelity",

@@ -10,11 +10,14 @@ object stayed in the hand.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Literal
 
 from glbench.driver import DriverCommand, DriverReading, MotorDriver, rpm_to_rad_s
+from glbench.errors import ParameterError
 from glbench.mechanism import DEFAULT_PARAMS
 from glbench.mechanism.params import GraspMode
 
@@ -35,7 +38,10 @@ STALL_S = 0.1
 
 @dataclass(frozen=True)
 class DemoResult:
-    """What the pick-and-lift demo measured (ground truth from the simulator)."""
+    """What the pick-and-lift demo measured (ground truth from the simulator), what the
+    passive estimator said at the end (``estimated_force_n``, against ``true_grip_n``: the
+    mean of the fingers' normal forces), and the film written (``video``, ``frames``).
+    """
 
     lifted_m: float
     object_stayed: bool
@@ -49,6 +55,10 @@ class DemoResult:
     simulated_s: float
     close_stop: CloseStop
     close_s: float
+    estimated_force_n: float
+    true_grip_n: float
+    video: Path | None
+    frames: int
 
 
 def run_demo(
@@ -64,20 +74,59 @@ def run_demo(
     seed: int = 0,
     fidelity: str = "linkage",
     close_limit_s: float = CLOSE_LIMIT_S,
+    video: str | Path | None = None,
+    gui: bool = False,
 ) -> DemoResult:
     """Run the pick-and-lift demo at ``fidelity`` and return its figures. The close runs
-    until the driver stalls at ``current_limit_a`` or for ``close_limit_s`` [s].
+    until the driver stalls at ``current_limit_a`` or for ``close_limit_s`` [s]. The
+    headline estimator (MS-LSTM) watches the driver's readings throughout, passively: it
+    does not drive the close. With ``video`` (``.gif`` or ``.mp4``) the pick is filmed
+    offscreen (:mod:`glbench.trials.film`); with ``gui`` PyBullet's GUI shows it.
     """
+    from contextlib import nullcontext
+
+    from glbench.trials.film import VIDEO_SUFFIXES, filming
+
+    if video is not None and Path(video).suffix.lower() not in VIDEO_SUFFIXES:
+        raise ParameterError("--video", f"must end in {' or '.join(VIDEO_SUFFIXES)}, got {str(video)!r}")
+    latest: list[float] = []
+    with filming(estimate_n=lambda: latest[-1] if latest else None) if video is not None else nullcontext() as film:
+        result = _pick(arm, speed_rpm, current_limit_a, radius_m, height_m, mass_kg, hold_s, lift_m, seed, fidelity,
+                       close_limit_s, gui, latest)  # fmt: skip
+    if film is None:
+        return result
+    path = film.write(Path(video))  # type: ignore[arg-type]
+    return dataclasses.replace(result, video=path, frames=len(film.frames))
+
+
+def _pick(
+    arm: str,
+    speed_rpm: float,
+    current_limit_a: float,
+    radius_m: float,
+    height_m: float,
+    mass_kg: float,
+    hold_s: float,
+    lift_m: float,
+    seed: int,
+    fidelity: str,
+    close_limit_s: float,
+    gui: bool,
+    latest: list[float],
+) -> DemoResult:
+    """The demo's pick; ``latest`` gets the passive estimate each tick."""
     import numpy as np
 
     from glbench.robots.kinematics import ArmKinematics
+    from glbench.sensing.base import GraspSetup
+    from glbench.sensing.ms_lstm import MSLSTMEstimator
     from glbench.sim.arm import ArmSim
     from glbench.sim.rig import GripperRig
     from glbench.sim.settings import settings_for
     from glbench.sim.world import World
     from glbench.trials.loop import ControlLoop
 
-    world = World(settings_for(fidelity), seed=seed)
+    world = World(settings_for(fidelity), seed=seed, gui=gui)
     try:
         kin = ArmKinematics(arm, fidelity=fidelity)
         grasp_z = 0.5 * height_m  # the tcp at the cylinder's mid-height
@@ -85,7 +134,15 @@ def run_demo(
         sim = ArmSim(world, kin, above)
         obj = world.add_cylinder(radius_m, height_m, (0.0, 0.0, 0.5 * height_m), mass_kg=mass_kg, friction=0.8)
         rig = GripperRig(world, sim.gripper, MotorDriver(DEFAULT_PARAMS, seed=seed), obj=obj, actors=[sim])
+        # the passive estimator: told the grasp's width and the pose the hand starts in, where
+        # its encoder reads zero (a real driver homes there)
+        estimator = MSLSTMEstimator(GraspSetup(2.0 * radius_m, start_theta1_rad=rig.truth().theta_rad["r"][0]))
+
+        def estimate(reading: DriverReading) -> None:
+            latest.append(estimator.update(reading).force_n)
+
         loop = ControlLoop(rig, command=DriverCommand(speed_rpm=0.0, current_limit_a=current_limit_a))
+        loop.observers.append(estimate)
         loop.run(0.3)  # settle
         for q in kin.straight_line(above, np.array([0.0, 0.0, grasp_z])):
             sim.command(q)
@@ -100,7 +157,7 @@ def run_demo(
         stall = _Stall(speed_rpm, current_limit_a, round(STALL_S / loop.dt_s))
         loop.observers.append(stall.observe)
         ticks = loop.run(close_limit_s, until=lambda _: stall.stalled)
-        loop.observers.clear()
+        loop.observers[:] = [estimate]
         start_z = rig.truth().object_pose[0][2]  # type: ignore[index]
         for q in kin.straight_line(sim.joint_positions(), np.array([0.0, 0.0, grasp_z + lift_m])):
             sim.command(q)
@@ -122,6 +179,10 @@ def run_demo(
             simulated_s=world.t,
             close_stop="stalled" if stall.stalled else "time_limit",
             close_s=ticks * loop.dt_s,
+            estimated_force_n=latest[-1],
+            true_grip_n=0.5 * truth.total_normal_n(),
+            video=None,
+            frames=0,
         )
     finally:
         world.close()

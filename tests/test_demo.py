@@ -23,9 +23,8 @@ def test_demo_rejects_bad_input(capsys):
     assert "unknown arm" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize(
-    "speed_rpm", [pytest.param(50.0, marks=pytest.mark.slow), 60.0, pytest.param(80.0, marks=pytest.mark.slow)]
-)
+@pytest.mark.slow
+@pytest.mark.parametrize("speed_rpm", [50.0, 60.0, 80.0])
 def test_at_the_papers_speeds_the_close_runs_until_the_fingers_hold_and_lifts(speed_rpm, capsys):
     """The paper's 50–80 rpm close from the open hand for tens of seconds: the close runs
     until the driver stalls at its limit, not for a fixed time."""

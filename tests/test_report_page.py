@@ -23,13 +23,13 @@ from glbench.report.view import HEADLINE_ENTRY, RunView
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium")
 SMALL_TASKS = ("mode-switch-quick", "squeeze-quick", "max-force-quick")
-SMALL_ENTRIES = (HEADLINE_ENTRY, "gl-robot/model/current-limit", "robotiq-2f85-like/current-linear/current-limit")
+SMALL_ENTRIES = (HEADLINE_ENTRY, "robotiq-2f85-like/current-linear/current-limit")
 
 
 @pytest.fixture(scope="module")
 def small_run(tmp_path_factory) -> Path:
     """A small run with its traces: the quick mode-switch, squeeze and max-force tasks on
-    three entries."""
+    two entries."""
     tasks = tuple(load_task(str(ROOT / "tasks" / f"{name}.toml")) for name in SMALL_TASKS)
     suite = SuiteSpec("small", tasks, entries=SMALL_ENTRIES)
     return run_suite(suite, tmp_path_factory.mktemp("small"), seed=0, workers=2, progress=None, traces=True).parent

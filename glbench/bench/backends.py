@@ -49,6 +49,8 @@ class BackendOptions:
         traces: whether each trial records its trace (a record then carries it, as
             Parquet bytes under :data:`~glbench.bench.trial.TRACE_KEY`, back to the
             runner, which writes it where the run's report goes).
+        video: whether each trial is filmed (its GIF travels back the same way, under
+            :data:`~glbench.bench.trial.VIDEO_KEY`).
     """
 
     fidelity: str
@@ -57,6 +59,7 @@ class BackendOptions:
     plugins: tuple[str, ...]
     model: str | None = None
     traces: bool = False
+    video: bool = False
 
 
 class Session(Protocol):
@@ -87,7 +90,7 @@ def _run(trial: Trial, options: BackendOptions) -> Record:
         from glbench.sensing.ms_lstm import use_model
 
         use_model(options.model)  # read once per worker (cached), then only looked up
-    return run_trial(trial, options.fidelity, traces=options.traces)
+    return run_trial(trial, options.fidelity, traces=options.traces, video=options.video)
 
 
 def _leave_interrupts_to_the_runner() -> None:

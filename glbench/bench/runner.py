@@ -30,7 +30,7 @@ from glbench.bench.backends import Backend, BackendOptions, backend
 from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import SuiteSpec
-from glbench.bench.trial import COST, TRACE_KEY, Trial, non_finite, run_trial, trial_cost
+from glbench.bench.trial import COST, TRACE_KEY, VIDEO_KEY, Trial, non_finite, run_trial, trial_cost
 from glbench.errors import GLBenchError, ParameterError
 from glbench.io import dumps_json, write_atomic
 
@@ -264,6 +264,7 @@ def run_suite(
     address: str | None = None,
     model: str | os.PathLike[str] | None = None,
     traces: bool = False,
+    video_dir: str | os.PathLike[str] | None = None,
 ) -> Path:
     """Run ``suite`` into ``out_dir`` (resuming what is there) and write its report;
     returns the report's path. The trials run on backend ``backend_name``
@@ -273,7 +274,9 @@ def run_suite(
     the same for every backend. ``model`` is the MS-LSTM model file the ``ms-lstm``
     entries load (default: the shipped one); the run records its SHA-256. With
     ``traces``, each trial's trace is written to ``out_dir/traces/<trial_id>.parquet``
-    (:mod:`glbench.trials.trace`) before its record is logged.
+    (:mod:`glbench.trials.trace`) before its record is logged; with ``video_dir``, each
+    trial run now is filmed into ``video_dir/<trial_id>.gif`` (:mod:`glbench.trials.film`;
+    trials a resumed run had logged before are not run again, so not filmed).
 
     Raises:
         ParameterError: for a bad worker count, fidelity or backend.
@@ -290,9 +293,11 @@ def run_suite(
     with using_model(model) as model_path:  # read and checked before any work
         plugins = tuple(loaded_plugins())
         options = BackendOptions(
-            fidelity, workers, address, plugins, None if model is None else str(model_path), traces=traces
-        )
-        return _run(suite, Path(out_dir), seed, open_backend, options, progress)
+            fidelity, workers, address, plugins, None if model is None else str(model_path), traces=traces,
+            video=video_dir is not None,
+        )  # fmt: skip
+        videos = None if video_dir is None else Path(video_dir)
+        return _run(suite, Path(out_dir), seed, open_backend, options, progress, videos)
 
 
 def _run(
@@ -302,6 +307,7 @@ def _run(
     open_backend: Backend,
     options: BackendOptions,
     progress: TextIO | None,
+    videos: Path | None = None,
 ) -> Path:
     """:func:`run_suite` once its inputs are checked and its model is in use."""
     from glbench.bench.report import build_report, write_report
@@ -345,6 +351,9 @@ def _run(
         with open_backend(options) as session, open(log_path, "a") as log:
             n_workers = session.slots
             for record in session.map(todo):
+                film = record.pop(VIDEO_KEY, None)
+                if film is not None and videos is not None:
+                    write_atomic(videos / f"{record['trial_id']}.gif", film)
                 trace = record.pop(TRACE_KEY, None)
                 if trace is not None:  # before the log line: a logged trial has its trace
                     write_atomic(out / TRACES_DIR / f"{record['trial_id']}.parquet", trace)

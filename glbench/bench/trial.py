@@ -14,12 +14,14 @@ from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import TaskSpec
 
-__all__ = ["COST", "TRACE_KEY", "Trial", "finite_or_invalid", "non_finite", "run_trial", "trial_cost"]
+__all__ = ["COST", "TRACE_KEY", "VIDEO_KEY", "Trial", "finite_or_invalid", "non_finite", "run_trial", "trial_cost"]
 
 TRACE_KEY = "_trace"
 """The record key under which a traced trial's trace travels to the runner (Parquet
 bytes; the runner writes it to ``traces/<trial_id>.parquet`` and logs the record without
 it)."""
+VIDEO_KEY = "_video"
+"""The record key under which a filmed trial's GIF travels to the runner."""
 
 
 @dataclass(frozen=True)
@@ -43,19 +45,23 @@ class Trial:
         }  # fmt: skip
 
 
-def run_trial(trial: Trial, fidelity: str = "transmission", *, traces: bool = False) -> dict[str, Any]:
+def run_trial(
+    trial: Trial, fidelity: str = "transmission", *, traces: bool = False, video: bool = False
+) -> dict[str, Any]:
     """Run one trial at ``fidelity``: its log record (what ``trials.jsonl`` holds). Any
     exception becomes the trial's recorded error. With ``traces``, the trial's control
     loops record its trace (:mod:`glbench.trials.trace`), and the record carries it as
-    Parquet bytes under :data:`TRACE_KEY`.
+    Parquet bytes under :data:`TRACE_KEY`; with ``video``, they film it
+    (:mod:`glbench.trials.film`), and the record carries the GIF under :data:`VIDEO_KEY`.
     """
     from contextlib import nullcontext
 
+    from glbench.trials.film import filming
     from glbench.trials.trace import recording
 
     start = time.perf_counter()
     outcome: str  # a kind's Outcome, or "error"
-    with recording() if traces else nullcontext() as recorder:
+    with recording() if traces else nullcontext() as recorder, filming() if video else nullcontext() as film:
         try:
             entry = parse_entry(trial.entry)
             result = KINDS[trial.task.kind].run(trial.task.params, trial.point, trial.seed, fidelity, entry)
@@ -73,6 +79,8 @@ def run_trial(trial: Trial, fidelity: str = "transmission", *, traces: bool = Fa
     if recorder is not None:
         facts = {**trial.identity(), "fidelity": fidelity, "kind": trial.task.kind, "outcome": outcome}
         record[TRACE_KEY] = recorder.parquet_bytes(facts)
+    if film is not None and film.frames:
+        record[VIDEO_KEY] = film.encode(".gif")
     return record
 
 

@@ -64,7 +64,7 @@ def _img(key: str, title: str, caption: str, data: bytes) -> str:
     src = "data:image/png;base64," + base64.b64encode(data).decode("ascii")
     return (
         f'<figure id="{_e(key)}"><img src="{src}" alt="{_e(title)}">'
-        f"<figcaption><b>{_e(title)}.</b> {_e(caption)}.</figcaption></figure>"
+        f"<figcaption><b>{_e(title)}.</b>{' ' + _e(caption) + '.' if caption else ''}</figcaption></figure>"
     )
 
 
@@ -191,7 +191,7 @@ def _size_table(view: Any) -> str:
     return _table(["entry", "grasp", "size [mm]", "mode reached", "outcome"], rows)
 
 
-def _experiments(view: Any, traces: Sequence[Any] | None) -> str:
+def _experiments(view: Any, traces: Sequence[Any] | None, clips: Mapping[str, tuple[str, list[bytes]]]) -> str:
     from glbench.report.plots import PLOTS, draw_switch_traces, png
 
     parts = ['<h2 id="experiments">The paper\'s experiments, as this run reproduced them</h2>']
@@ -224,6 +224,16 @@ def _experiments(view: Any, traces: Sequence[Any] | None) -> str:
                 parts.append(_img(spec.key, spec.title, spec.caption, png(fig)))
         if kind == "size-range":
             parts.append(_size_table(view))
+    if clips:
+        parts.append('<h3 id="videos">The trials on film</h3>')
+        parts.append(
+            '<p class="note">Key frames of the first filmed trial of each gripper (the run\'s <code>--video</code> '
+            "GIFs): the scene offscreen beside the driver's current and the estimated against the true grip "
+            "force.</p>"
+        )
+        for gripper, (trial_id, frames) in clips.items():
+            for i, frame in enumerate(frames):
+                parts.append(_img(f"film-{gripper}-{i}", f"{gripper}, trial {trial_id}, frame {i + 1}", "", frame))
     if absent:
         parts.append(
             '<p class="note" id="absent">Not in this run, so left out: '
@@ -259,10 +269,15 @@ def _provenance(report: Mapping[str, Any]) -> str:
 
 
 def render_report(
-    report: Mapping[str, Any], *, source: str = "report.json", traces: Sequence[Any] | None = None
+    report: Mapping[str, Any],
+    *,
+    source: str = "report.json",
+    traces: Sequence[Any] | None = None,
+    clips: Mapping[str, tuple[str, list[bytes]]] | None = None,
 ) -> str:
     """The page for ``report`` (a validated run report); ``traces`` are Fig. 6's closings
-    (:func:`glbench.report.traces.switch_traces`), drawn in the mode-switch section.
+    (:mod:`glbench.report.traces`), drawn in the mode-switch section; ``clips`` are key
+    frames (PNG) of a filmed trial per gripper (:func:`key_frames`).
     """
     from glbench.report.view import RunView
 
@@ -283,7 +298,7 @@ def render_report(
         '<a href="#provenance">provenance</a>.</p>',
         _paper_section(view),
         _leaderboard_section(report, source),
-        _experiments(view, traces),
+        _experiments(view, traces, clips or {}),
         _provenance(report),
     ]
     return (
@@ -304,6 +319,30 @@ def report_path(results: str | os.PathLike[str]) -> Path:
     if not path.is_file():
         raise ReportPageError(f"{results}: holds no report.json (run `glbench run` or `glbench bench` first)")
     return path
+
+
+KEY_FRAMES = 4
+"""Key frames of a filmed trial in the report: its first, last and two between."""
+
+
+def key_frames(videos: Path, report: Mapping[str, Any]) -> dict[str, tuple[str, list[bytes]]]:
+    """Per gripper, the first trial of the report (in its order) filmed in ``videos``
+    (``<trial_id>.gif``), with :data:`KEY_FRAMES` of its frames as PNG bytes.
+    """
+    if not videos.is_dir():
+        return {}
+    import imageio.v3 as iio
+
+    out: dict[str, tuple[str, list[bytes]]] = {}
+    for t in report["trials"]:
+        gripper = t["entry"].split("/", 1)[0]
+        path = videos / f"{t['trial_id']}.gif"
+        if gripper in out or not path.is_file():
+            continue
+        frames = iio.imread(path, index=None)
+        picks = sorted({round(i * (len(frames) - 1) / (KEY_FRAMES - 1)) for i in range(KEY_FRAMES)})
+        out[gripper] = (t["trial_id"], [bytes(iio.imwrite("<bytes>", frames[i], extension=".png")) for i in picks])
+    return out
 
 
 def write_html_report(
@@ -331,7 +370,7 @@ def write_html_report(
         closings = traces_from_run(path.parent, report)
         if closings is None and switch is not None:
             closings = switch_traces(switch["params"], int(report["seed"]), str(report["fidelity"]))
-    page = render_report(report, source=str(path), traces=closings)
+    page = render_report(report, source=str(path), traces=closings, clips=key_frames(path.parent / "videos", report))
     out = Path(out_dir) if out_dir is not None else path.parent
     out.mkdir(parents=True, exist_ok=True)
     target = out / REPORT_NAME

@@ -7,6 +7,7 @@ Frames: ``world`` has z up and its origin on the table top, at the table's centr
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable
 from types import TracebackType
 
@@ -70,12 +71,21 @@ class World:
         seed: the trial's seed (recorded with the world; each random consumer draws its own
             stream of it: :mod:`glbench.seeds`).
         table: whether to add the table.
+        gui: open PyBullet's GUI to watch the world (a person's option; tests and
+            benchmarks run ``DIRECT``).
+
+    Raises:
+        ParameterError: naming ``--gui`` where there is no display to open it on.
     """
 
-    def __init__(self, settings: SimSettings, *, seed: int = 0, table: bool = True) -> None:
+    def __init__(self, settings: SimSettings, *, seed: int = 0, table: bool = True, gui: bool = False) -> None:
         self.settings = settings
         self.seed = int(seed)
-        self.client = pb.connect(pb.DIRECT)
+        if gui and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+            raise ParameterError(
+                "--gui", "there is no display here ($DISPLAY is unset); --video FILE records the scene offscreen"
+            )
+        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
         self.t = 0.0
         self.steps = 0
         self._checks: list[Callable[[], None]] = []

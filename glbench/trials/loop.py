@@ -18,6 +18,7 @@ from glbench.control import Controller
 from glbench.driver.types import DriverCommand, DriverReading
 from glbench.sensing.base import Estimate, Estimator
 from glbench.sim.world import World
+from glbench.trials.film import active_film
 from glbench.trials.trace import active_recorder
 
 __all__ = ["ControlLoop", "Rig"]
@@ -81,6 +82,7 @@ class ControlLoop:
         self.observers: list[Callable[[DriverReading], None]] = []
         self.dt_s = rig.world.settings.timestep_s
         self._trace = active_recorder()  # a trial recorded with its trace (``glbench run --traces``)
+        self._film = active_film()  # a trial filmed (``glbench run --video``, ``glbench demo --video``)
 
     def steps(self, duration_s: float) -> int:
         """The control ticks in ``duration_s`` [s]."""
@@ -101,6 +103,8 @@ class ControlLoop:
             observe(self.reading)
         if self._trace is not None:
             self._trace.record(self)
+        if self._film is not None:
+            self._film.record(self)
         return self.reading
 
     def run(self, duration_s: float, until: Callable[[int], bool] | None = None) -> int:
