@@ -147,12 +147,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         value = getattr(args, name)
         if not value > 0.0:
             raise ParameterError(f"--{name.replace('_', '-')}", f"must be > 0, got {value}")
-    if args.video is not None:
-        from glbench.trials.film import VIDEO_SUFFIXES
-
-        if Path(args.video).suffix.lower() not in VIDEO_SUFFIXES:
-            raise ParameterError("--video", f"must end in {' or '.join(VIDEO_SUFFIXES)}, got {args.video!r}")
-        _output("--video", args.video)
+    _output("--video", args.video)  # its format is checked by run_demo, before any work
     r = run_demo(
         arm=args.arm,
         speed_rpm=args.speed_rpm,

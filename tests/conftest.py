@@ -32,3 +32,26 @@ def random_configurations(params: GLRobotParams, n: int, seed: int = 0) -> np.nd
 def parallel_samples(params: GLRobotParams, n: int = 50) -> np.ndarray:
     lo, hi = parallel_theta1_range(params)
     return np.linspace(lo, hi, n)
+
+
+TINY_SQUEEZE = """name = "{name}"
+version = 1
+kind = "squeeze"
+
+[params]
+theta1_deg = [50.0]
+set_force_n = [80.0]
+baseline_gap_m = [0.05]
+settle_s = 1.5
+average_s = 0.3
+"""
+
+
+def tiny_squeeze(folder, name: str):
+    """A one-point squeeze task (80 N at θ1 = 50°, a 50 mm block for a baseline; 1.5 s),
+    written into ``folder`` and loaded."""
+    from glbench.bench.spec import load_task
+
+    path = folder / f"{name}.toml"
+    path.write_text(TINY_SQUEEZE.format(name=name))
+    return load_task(str(path))

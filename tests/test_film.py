@@ -8,22 +8,12 @@ import pytest
 
 from glbench.bench.report import load_report
 from glbench.bench.runner import run_suite
-from glbench.bench.spec import SuiteSpec, load_task
+from glbench.bench.spec import SuiteSpec
 from glbench.cli import main
 from glbench.report import render_report
 from glbench.report.html import key_frames
+from tests.conftest import tiny_squeeze
 
-TASK = """name = "squeeze-filmed"
-version = 1
-kind = "squeeze"
-
-[params]
-theta1_deg = [50.0]
-set_force_n = [80.0]
-baseline_gap_m = [0.05]
-settle_s = 1.5
-average_s = 0.3
-"""
 ENTRIES = ("gl-robot/ms-lstm/force-feedback", "parallel-jaw/current-linear/current-limit")
 
 
@@ -50,9 +40,7 @@ def test_bad_video_and_gui_options_exit_2(tmp_path, capsys, monkeypatch):
 
 
 def test_a_run_films_its_trials_and_the_report_shows_key_frames(tmp_path):
-    spec = tmp_path / "squeeze-filmed.toml"
-    spec.write_text(TASK)
-    suite = SuiteSpec("filmed", (load_task(str(spec)),), entries=ENTRIES)
+    suite = SuiteSpec("filmed", (tiny_squeeze(tmp_path, "squeeze-filmed"),), entries=ENTRIES)
     plain = load_report(run_suite(suite, tmp_path / "plain", workers=1, progress=None))
     filmed = load_report(
         run_suite(suite, tmp_path / "run", workers=2, progress=None, video_dir=tmp_path / "run" / "videos")

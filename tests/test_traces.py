@@ -9,21 +9,11 @@ import pytest
 
 from glbench.bench.report import VOLATILE_KEYS, load_report
 from glbench.bench.runner import TRACES_DIR, RunError, run_suite
-from glbench.bench.spec import SuiteSpec, load_task
+from glbench.bench.spec import SuiteSpec
 from glbench.columnar import DRIVER_COLUMNS, ColumnarError, read_parquet, write_parquet
 from glbench.trials.trace import TRACE_COLUMNS, TRACE_FORMAT
+from tests.conftest import tiny_squeeze
 
-TASK = """name = "squeeze-traced"
-version = 1
-kind = "squeeze"
-
-[params]
-theta1_deg = [50.0]
-set_force_n = [80.0]
-baseline_gap_m = [0.05]
-settle_s = 1.5
-average_s = 0.3
-"""
 ENTRIES = ("gl-robot/ms-lstm/force-feedback", "robotiq-2f85-like/current-linear/current-limit")
 
 
@@ -34,9 +24,7 @@ def _stable(report: dict) -> list[dict]:
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("traces")
-    spec = tmp / "squeeze-traced.toml"
-    spec.write_text(TASK)
-    suite = SuiteSpec("traced", (load_task(str(spec)),), entries=ENTRIES)
+    suite = SuiteSpec("traced", (tiny_squeeze(tmp, "squeeze-traced"),), entries=ENTRIES)
     plain = run_suite(suite, tmp / "plain", workers=1, progress=None)
     traced = run_suite(suite, tmp / "traced", workers=2, progress=None, traces=True)
     return suite, load_report(plain), load_report(traced), traced.parent

@@ -30,6 +30,7 @@ __all__ = [
     "LeaderboardError",
     "breakdowns",
     "build_leaderboard",
+    "cell_text",
     "headlines",
     "render_markdown",
     "write_leaderboard",
@@ -460,7 +461,8 @@ def _applies(task: dict[str, Any], entry: str) -> bool:
     return kind is None or bool(kind.points(task["params"], parsed))
 
 
-def _cell(row: dict[str, Any], key: str, metric: str) -> str:
+def cell_text(row: dict[str, Any], key: str, metric: str) -> str:
+    """How a leaderboard row's cell ``key`` reads: its value, or its state's mark (:data:`CELL_STATES`)."""
     status: CellStatus = row["status"][key]
     value = row["values"][key]
     if status != "value" or value is None:
@@ -478,7 +480,7 @@ def render_markdown(board: dict[str, Any]) -> str:
         "|" + "|".join(["---"] * 2 + ["---:"] * len(cols)) + "|",
     ]
     for row in board["rows"]:
-        cells = [_cell(row, f"{c['task']}.{c['metric']}", c["metric"]) for c in cols]
+        cells = [cell_text(row, f"{c['task']}.{c['metric']}", c["metric"]) for c in cols]
         lines.append("| " + " | ".join([f"`{row['entry']}`", str(row["trials"]), *cells]) + " |")
     kinds = board.get("kinds", {})
     defined: dict[str, str] = {}

@@ -127,7 +127,7 @@ def _paper_section(view: Any) -> str:
 
 
 def _leaderboard_section(report: Mapping[str, Any], source: str) -> str:
-    from glbench.bench.leaderboard import _cell, build_leaderboard, headlines
+    from glbench.bench.leaderboard import build_leaderboard, cell_text, headlines
 
     board = build_leaderboard([(source, dict(report))])
     parts = ['<h2 id="leaderboard">Leaderboard, per task</h2>', _legend()]
@@ -148,7 +148,7 @@ def _leaderboard_section(report: Mapping[str, Any], source: str) -> str:
             cells: list[Any] = [f"<code>{_e(row['entry'])}</code>", str(counts.get((task, row["entry"]), 0))]
             for c in cols:
                 key = f"{c['task']}.{c['metric']}"
-                cells.append((row["status"][key], _e(_cell(row, key, c["metric"]) or "")))
+                cells.append((row["status"][key], _e(cell_text(row, key, c["metric"]))))
             rows.append(cells)
         spec = next(t for t in report["tasks"] if t["name"] == task)
         parts.append(f'<h3 id="task-{_e(task)}">{_e(task)} <small>v{spec["version"]}, {_e(kind)}</small></h3>')

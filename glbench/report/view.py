@@ -99,9 +99,3 @@ class RunView:
                     continue
                 out.append(t)
         return out
-
-    def has(self, kind: str, grasp: str | None = None) -> bool:
-        """Whether the run holds a task of ``kind`` (with trials in ``grasp``, if given)."""
-        if grasp is None:
-            return any(True for _ in self.of_kind(kind))
-        return bool(self.trials(kind, grasp=grasp))
