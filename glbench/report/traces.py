@@ -27,8 +27,9 @@ OPEN_DEG = 3.0
 free-closing current's spread before the contact."""
 PINCH_THETA1_DEG = 50.0
 """The pinched block's θ1 (the force sensor's middle pose, Table III)."""
-RUN_S = 4.0
-"""Each closing runs 4 s: the free closing, the contact and the force loop's settling."""
+RUN_S = 3.0
+"""Each closing runs 3 s, as the mode-switch kind's: the free closing, the contact
+(about 1.6 s in) and the force loop's rise."""
 CONTACT_N = 0.5
 """A proximal contact counts from 0.5 N (as the mode-switch kind)."""
 
