@@ -6,7 +6,7 @@ from glbench.cli import main
 from glbench.demo import run_demo
 
 
-@pytest.mark.parametrize("fidelity", ["linkage", "transmission"])
+@pytest.mark.parametrize("fidelity", ["linkage"])  # transmission: tests/test_film.py films the same pick
 def test_pick_and_lift_holds_the_cylinder(fidelity):
     r = run_demo(hold_s=0.5, fidelity=fidelity)
     assert r.object_stayed and r.lifted_m == pytest.approx(0.15, abs=0.01)
@@ -34,10 +34,9 @@ def test_at_the_papers_speeds_the_close_runs_until_the_fingers_hold_and_lifts(sp
 
 
 def test_a_close_that_runs_out_of_time_says_so(capsys):
-    r = run_demo(speed_rpm=60.0, hold_s=0.2, fidelity="transmission", close_limit_s=1.0)
-    assert r.close_stop == "time_limit" and r.close_s == pytest.approx(1.0)
-    assert not r.object_stayed
-    assert main(["demo", "--speed-rpm", "60", "--fidelity", "transmission", "--close-limit-s", "1"]) == 1
-    assert "limit passed before the driver stalled" in capsys.readouterr().out
+    argv = ["demo", "--speed-rpm", "60", "--fidelity", "transmission", "--close-limit-s", "1", "--hold-s", "0.2"]
+    assert main(argv) == 1
+    out = capsys.readouterr().out
+    assert "until its 1.0 s limit passed before the driver stalled" in out and "object stayed: NO" in out
     assert main(["demo", "--close-limit-s", "0"]) == 2
     assert "--close-limit-s" in capsys.readouterr().err

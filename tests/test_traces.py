@@ -1,9 +1,10 @@
-"""Trial traces (`glbench run --traces`): each trial's time series in a Parquet file, its
-facts naming the trial, recorded without changing a figure; and the sensing datasets in
-the same format."""
+"""Trial traces and films (`glbench run --traces --video`): each trial's time series in a
+Parquet file, its facts naming the trial, and its GIF, both recorded without changing a
+figure; the report's key frames of the films."""
 
 from __future__ import annotations
 
+import imageio.v3 as iio
 import numpy as np
 import pytest
 
@@ -11,6 +12,8 @@ from glbench.bench.report import VOLATILE_KEYS, load_report
 from glbench.bench.runner import TRACES_DIR, RunError, run_suite
 from glbench.bench.spec import SuiteSpec
 from glbench.columnar import DRIVER_COLUMNS, ColumnarError, read_parquet, write_parquet
+from glbench.report import render_report
+from glbench.report.html import key_frames
 from glbench.trials.trace import TRACE_COLUMNS, TRACE_FORMAT
 from tests.conftest import tiny_squeeze
 
@@ -26,11 +29,13 @@ def runs(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("traces")
     suite = SuiteSpec("traced", (tiny_squeeze(tmp, "squeeze-traced"),), entries=ENTRIES)
     plain = run_suite(suite, tmp / "plain", workers=1, progress=None)
-    traced = run_suite(suite, tmp / "traced", workers=2, progress=None, traces=True)
+    traced = run_suite(
+        suite, tmp / "traced", workers=2, progress=None, traces=True, video_dir=tmp / "traced" / "videos"
+    )
     return suite, load_report(plain), load_report(traced), traced.parent
 
 
-def test_recording_the_trace_changes_no_figure(runs):
+def test_recording_the_trace_and_filming_change_no_figure(runs):
     _, plain, traced, _ = runs
     assert _stable(plain) == _stable(traced)
     assert {k: v for k, v in plain.items() if k not in (*VOLATILE_KEYS, "trials", "aggregates")} == {
@@ -81,3 +86,14 @@ def test_a_file_without_glbench_facts_is_refused(tmp_path):
         read_parquet(tmp_path / "text.parquet")
     write_parquet(tmp_path / "ok.parquet", {"t": np.arange(3.0)}, {"format": "x"})
     assert read_parquet(tmp_path / "ok.parquet")[1] == {"format": "x"}
+
+
+def test_a_run_films_its_trials_and_the_report_shows_key_frames(runs):
+    _, _, report, out = runs
+    for t in report["trials"]:
+        frames = iio.imread(out / "videos" / f"{t['trial_id']}.gif", index=None)
+        assert len(frames) >= 15  # 1.5 s and more at 10 frames per simulated second
+    clips = key_frames(out / "videos", report)
+    assert set(clips) == {"gl-robot", "robotiq-2f85-like"} and all(len(f) == 4 for _, f in clips.values())
+    page = render_report(report, clips=clips)
+    assert 'id="videos"' in page and page.count('id="film-') == 8
