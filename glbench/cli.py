@@ -249,7 +249,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if args.address is not None and args.backend != "ray":
         raise ParameterError("--address", "names a Ray cluster: give it with --backend ray")
     _output("--out", args.out, folder=True)
-    videos = None if args.video is None else Path(args.video or Path(args.out) / "videos")
+    from glbench.bench.runner import VIDEOS_DIR
+
+    videos = None if args.video is None else Path(args.video or Path(args.out) / VIDEOS_DIR)
     if videos is not None:
         _output("--video", str(videos), folder=True)
     suite = resolve(args.name)

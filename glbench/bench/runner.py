@@ -39,6 +39,7 @@ __all__ = [
     "LOG_NAME",
     "RUN_NAME",
     "TRACES_DIR",
+    "VIDEOS_DIR",
     "RunInterrupted",
     "Trial",
     "expand",
@@ -52,6 +53,8 @@ __all__ = [
 LOG_NAME = "trials.jsonl"
 RUN_NAME = "run.json"
 TRACES_DIR = "traces"
+VIDEOS_DIR = "videos"
+"""Where ``--video`` films a run's trials unless told otherwise (in its output folder)."""
 
 
 class RunError(GLBenchError):

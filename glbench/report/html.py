@@ -370,7 +370,10 @@ def write_html_report(
         closings = traces_from_run(path.parent, report)
         if closings is None and switch is not None:
             closings = switch_traces(switch["params"], int(report["seed"]), str(report["fidelity"]))
-    page = render_report(report, source=str(path), traces=closings, clips=key_frames(path.parent / "videos", report))
+    from glbench.bench.runner import VIDEOS_DIR
+
+    clips = key_frames(path.parent / VIDEOS_DIR, report)
+    page = render_report(report, source=str(path), traces=closings, clips=clips)
     out = Path(out_dir) if out_dir is not None else path.parent
     out.mkdir(parents=True, exist_ok=True)
     target = out / REPORT_NAME

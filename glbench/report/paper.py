@@ -14,7 +14,8 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from glbench.report.view import HEADLINE_ENTRY, RunView, figure, reference_entry
+from glbench.bench.entries import reference_entry
+from glbench.report.view import HEADLINE_ENTRY, RunView, figure
 
 __all__ = ["GLROBOT", "PAPER_ROWS", "ROBOTIQ_LIKE", "Ours", "PaperRow", "compare"]
 

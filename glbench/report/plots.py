@@ -13,8 +13,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from glbench.bench.entries import reference_entry
 from glbench.report.paper import GLROBOT
-from glbench.report.view import HEADLINE_ENTRY, RunView, figure, reference_entry
+from glbench.report.view import HEADLINE_ENTRY, RunView, figure
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from glbench.bench.kinds.mode_switch import ModeSwitch
+
 __all__ = ["OPEN_DEG", "PINCH_THETA1_DEG", "RUN_S", "SwitchTrace", "switch_traces", "traces_from_run"]
 
 OPEN_DEG = 3.0
@@ -30,8 +32,6 @@ PINCH_THETA1_DEG = 50.0
 RUN_S = 3.0
 """Each closing runs 3 s, as the mode-switch kind's: the free closing, the contact
 (about 1.6 s in) and the force loop's rise."""
-CONTACT_N = 0.5
-"""A proximal contact counts from 0.5 N (as the mode-switch kind)."""
 
 
 @dataclass(frozen=True)
@@ -102,7 +102,7 @@ def _close(bench: Any, label: str, force_n: float, speed_rpm: float) -> SwitchTr
             enveloping.append(loop.estimate is not None and loop.estimate.mode == "enveloping")
             if true_switch is None:
                 truth = rig.truth()
-                if max(truth.contacts[f]["proximal"].normal_n for f in ("r", "l")) > CONTACT_N:
+                if max(truth.contacts[f]["proximal"].normal_n for f in ("r", "l")) > ModeSwitch.CONTACT_N:
                     true_switch = reading.t
 
         loop.observers.append(observe)
@@ -128,6 +128,7 @@ def traces_from_run(results: Path, report: dict[str, Any]) -> list[SwitchTrace] 
     """
     import numpy as np
 
+    from glbench.bench.runner import TRACES_DIR
     from glbench.columnar import read_parquet
     from glbench.report.view import HEADLINE_ENTRY, RunView
 
@@ -138,7 +139,7 @@ def traces_from_run(results: Path, report: dict[str, Any]) -> list[SwitchTrace] 
     ]
     out = []
     for mode, trials in chosen:
-        paths = [results / "traces" / f"{t['trial_id']}.parquet" for t in trials]
+        paths = [results / TRACES_DIR / f"{t['trial_id']}.parquet" for t in trials]
         found = next(((t, p) for t, p in zip(trials, paths, strict=True) if p.is_file()), None)
         if found is None:
             return None
@@ -149,7 +150,7 @@ def traces_from_run(results: Path, report: dict[str, Any]) -> list[SwitchTrace] 
         enveloping = columns["estimate_mode"][rows] == "enveloping"
         zero = np.zeros(len(columns["t"]))
         proximal = np.maximum(columns.get("r_proximal_normal_n", zero), columns.get("l_proximal_normal_n", zero))
-        touched = np.flatnonzero(proximal[rows] > CONTACT_N)
+        touched = np.flatnonzero(proximal[rows] > ModeSwitch.CONTACT_N)
         point = ", ".join(f"{k} {v}" for k, v in trial["point"].items())
         out.append(
             SwitchTrace(

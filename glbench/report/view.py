@@ -12,24 +12,17 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["HEADLINE_ENTRY", "RunView", "TaskRun", "Trial", "figure", "reference_entry"]
+__all__ = ["HEADLINE_ENTRY", "RunView", "TaskRun", "TrialRecord", "figure"]
 
 HEADLINE_ENTRY = "gl-robot/ms-lstm/force-feedback"
 """GL-Robot as the paper runs it: the MS-LSTM estimator closing the force loop."""
 
-Trial = dict[str, Any]
+TrialRecord = dict[str, Any]
 """One trial record of a report (``report.schema.json``: ``trials`` items)."""
 
 
-def reference_entry(gripper: str) -> str:
-    """``gripper``'s reference entry (:func:`glbench.bench.entries.reference_entry`)."""
-    from glbench.bench.entries import reference_entry as reference
-
-    return reference(gripper)
-
-
-def figure(trial: Trial, name: str) -> float | None:
-    """Trial figure ``name`` as a float, or None where the trial has none (or a text)."""
+def figure(trial: TrialRecord, name: str) -> float | None:
+    """TrialRecord figure ``name`` as a float, or None where the trial has none (or a text)."""
     value = trial["figures"].get(name)
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
 
@@ -42,9 +35,9 @@ class TaskRun:
     kind: str
     version: int
     params: Mapping[str, Any]
-    trials: tuple[Trial, ...]
+    trials: tuple[TrialRecord, ...]
 
-    def grasp(self, trial: Trial) -> str | None:
+    def grasp(self, trial: TrialRecord) -> str | None:
         """The grasp a trial of this task was made in (``parallel``, ``enveloping``), if stated."""
         grasp = trial["point"].get("grasp", self.params.get("grasp"))
         return str(grasp) if grasp is not None else None
@@ -55,7 +48,7 @@ class RunView:
 
     def __init__(self, report: Mapping[str, Any]) -> None:
         self.report = report
-        by_task: dict[str, list[Trial]] = {}
+        by_task: dict[str, list[TrialRecord]] = {}
         for t in report["trials"]:
             by_task.setdefault(t["task"], []).append(t)
         self.tasks = tuple(
@@ -79,8 +72,8 @@ class RunView:
         entry: str | Callable[[str], bool] | None = None,
         grasp: str | None = None,
         outcomes: Sequence[str] | None = None,
-        where: Callable[[Trial], bool] | None = None,
-    ) -> list[Trial]:
+        where: Callable[[TrialRecord], bool] | None = None,
+    ) -> list[TrialRecord]:
         """Trials of the run's tasks of ``kind``: of ``entry`` (a name or a test on it), made
         in ``grasp``, ending in one of ``outcomes``, and passing ``where`` (each if given).
         """
