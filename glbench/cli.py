@@ -376,18 +376,20 @@ def _cmd_sensing_dataset(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    from glbench.bench.dataset import BLOCK, generate, plan_sequences
+    from glbench.bench.dataset import BLOCK_SPEEDS_RPM, PINCHES, generate, plan_sequences
     from glbench.objects.family import FAMILY_DEG, HELD_OUT_DEG
 
     angles = FAMILY_DEG if args.family == "family" else HELD_OUT_DEG
     objects = [f"cylinder_switch_{a}deg" for a in angles]
     default_speeds = {"lstm": [60.0], "compensation": [50.0, 60.0, 70.0, 80.0], "test": [55.0, 65.0, 75.0]}
     speeds = args.speeds_rpm or default_speeds[args.set]
-    per_object = args.per_object or {"lstm": 100, "compensation": 50, "test": 10}[args.set]
+    per_object = args.per_object or {"lstm": 75, "compensation": 25, "test": 10}[args.set]
     plan = plan_sequences(objects, speeds, per_object, args.seed)
     blocks = args.blocks if args.blocks is not None else {"lstm": 400, "compensation": 0, "test": 40}[args.set]
     if blocks:
-        plan += plan_sequences([BLOCK], speeds, max(1, blocks // len(speeds)), args.seed + 1)
+        block_speeds = list(BLOCK_SPEEDS_RPM) if args.set == "lstm" and not args.speeds_rpm else speeds
+        per = max(1, blocks // (len(PINCHES) * len(block_speeds)))
+        plan += plan_sequences(list(PINCHES), block_speeds, per, args.seed + 1)
     print(f"{len(plan)} sequences: {len(objects)} cylinders ({args.family}) x {speeds} rpm x {per_object}", end="")
     print(f", {blocks} blocks")
     start = time.perf_counter()
@@ -400,7 +402,7 @@ def _cmd_sensing_dataset(args: argparse.Namespace) -> int:
     out = Path(args.out)
     data.save(out)
     ticks = int(data.arrays["offsets"][-1])
-    missed = sum(1 for s in data.sequences if s["object"] != BLOCK and s["true_switch_theta1_rad"] is None)
+    missed = sum(1 for s in data.sequences if s["object"] not in PINCHES and s["true_switch_theta1_rad"] is None)
     print(f"wrote {out}: {len(data)} sequences, {ticks} ticks, {missed} without a switch, sha256 {data.digest()}")
     print(f"generation wall time {wall:.1f} s ({wall / max(len(data), 1):.2f} s a sequence, {args.workers} worker(s))")
     return 0
@@ -766,7 +768,10 @@ def _build_parser() -> argparse.ArgumentParser:
         "--per-object", type=_positive_int, default=None, help="grasps per object and speed (default: the set's)"
     )
     ds.add_argument(
-        "--blocks", type=_non_negative_int, default=None, help="parallel pinches (default: lstm 400, test 40, else 0)"
+        "--blocks",
+        type=_non_negative_int,
+        default=None,
+        help="parallel pinches, half blocks, half the force sensor (default: lstm 400, test 40, else 0)",
     )
     ds.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the randomisation (default 0)")
     ds.add_argument("--workers", type=_positive_int, default=1, help="processes (default 1)")

@@ -11,23 +11,24 @@ import numpy as np
 import pytest
 import torch
 
-from glbench.bench.dataset import BLOCK, SequenceSpec, generate, plan_sequences
+from glbench.bench.dataset import BLOCK, PINCHES, SENSOR, SequenceSpec, generate, plan_sequences
 from glbench.driver import DriverReading
 from glbench.errors import ParameterError
 from glbench.mechanism import DEFAULT_PARAMS as P
 from glbench.sensing.data import load_dataset
 from glbench.sensing.features import FeatureStream, batch_features
+from glbench.sensing.ms import ParallelPath
 from glbench.sensing.ms_lstm import MSLSTMModel, load_model, proximal_arm, save_model
-from glbench.sensing.switch import Compensation
+from glbench.sensing.switch import Compensation, SwitchDetector
 from glbench.sensing.train import TrainConfig, detect, sequence_features, train
 
 
 @pytest.fixture(scope="module")
 def tiny_set(tmp_path_factory):
-    """Four closings on two cylinders at two speeds and two parallel pinches, saved and
-    read back."""
+    """Four closings on two cylinders at two speeds and two parallel pinches (a block, the
+    force sensor), saved and read back."""
     plan = plan_sequences(["cylinder_switch_36deg", "cylinder_switch_54deg"], [55.0, 75.0], 1, seed=7)
-    plan += [SequenceSpec(BLOCK, 65.0, 11), SequenceSpec(BLOCK, 65.0, 12)]
+    plan += [SequenceSpec(BLOCK, 65.0, 11), SequenceSpec(SENSOR, 78.0, 12)]
     path = tmp_path_factory.mktemp("data") / "tiny.parquet"
     generate(plan).save(path)
     return load_dataset(path)
@@ -53,7 +54,7 @@ def test_the_dataset_labels_the_switch_and_not_the_pinch(tiny_set):
     assert len(tiny_set) == 6
     for i, facts in enumerate(tiny_set.sequences):
         label = tiny_set.sequence(i)["label"]
-        if facts["object"] == BLOCK:
+        if facts["object"] in PINCHES:
             assert facts["true_switch_theta1_rad"] is None and label.sum() == 0
         else:
             model_deg = float(facts["object"].split("_")[-1].removesuffix("deg"))
@@ -160,6 +161,42 @@ def test_the_compensation_fit_recovers_a_surface():
         Compensation.from_dict({"coefficients": [0.0] * 15})
     with pytest.raises(ParameterError, match="compensation set"):
         Compensation.fit(speed[:0], size[:0], truth[:0])
+
+
+class _LabelsFrom:
+    """A stand-in for the LSTM's streaming cell: enveloping from ``t_on`` [s] on (the
+    tick's time is its first feature)."""
+
+    def __init__(self, t_on: float) -> None:
+        self.t_on = t_on
+
+    def reset(self) -> None:
+        pass
+
+    def step(self, t: float, *_: float) -> float:
+        return 1.0 if t >= self.t_on else -1.0
+
+
+@pytest.mark.parametrize("sees_contact", [True, False])
+def test_a_switch_confirmed_after_the_close_slowed_is_judged_at_its_approach_speed(sees_contact):
+    # a force-feedback close: 65 rpm until the contact at 1.0 s, then a quarter of it as
+    # the parallel estimate rises; the LSTM confirms the switch only at 1.3 s
+    compensation = Compensation(65.0, 10.0, 0.09, 0.01, (0.0,) * 15, (50.0, 80.0), (0.0, 1.0))
+    detector = SwitchDetector(_LabelsFrom(1.3), ParallelPath(P, math.radians(40.0)), compensation, P)  # type: ignore[arg-type]
+    fast = 65.0 * 2.0 * math.pi / 60.0  # [rad/s] of the motor
+    dt, encoder = 5e-4, 0.0
+    for k in range(3000):
+        t = k * dt
+        encoder += dt * (fast if t < 1.0 else 0.25 * fast)
+        contact_t = 1.0 if sees_contact and t >= 1.0 else None
+        detector.update(t, (t, 0.0), encoder, contact_t)
+    if sees_contact:
+        assert detector.switch is not None and detector.rejected is None
+        assert detector.switch.approach_speed_rpm == pytest.approx(65.0, rel=1e-3)
+        assert detector.switch.speed_rpm == pytest.approx(16.25, rel=1e-3)  # what the compensation reads
+    else:  # without the contact, only the slowed speed is known: outside the 50–80 rpm domain
+        assert detector.switch is None and detector.rejected is not None
+        assert detector.rejected.approach_speed_rpm == pytest.approx(16.25, rel=1e-3)
 
 
 def test_the_proximal_arm_of_a_cylinder():

@@ -13,7 +13,7 @@ def test_each_stream_has_its_own_reproducible_seed():
     seeds = {s: child_seed(12345, s) for s in STREAMS}
     assert len(set(seeds.values())) == len(STREAMS)
     assert seeds == {s: child_seed(12345, s) for s in STREAMS}
-    assert seeds["driver-noise"] == 12345  # the driver's noise is the trial seed's own stream
+    assert 12345 not in seeds.values()  # no stream is the trial seed's own sequence
     assert child_seed(12346, "domain") != seeds["domain"]
     assert all(0 <= v < 2**63 for v in seeds.values())
     with pytest.raises(ValueError, match="unknown random stream"):

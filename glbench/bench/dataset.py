@@ -13,10 +13,10 @@ reads only the arrays). Stored per sequence: the object, speed, seed, the θ1 th
 encoder was homed at, and the true critical θ1.
 
 Domain randomisation, drawn per sequence from its seed's ``domain`` stream
-(:mod:`glbench.seeds`; the driver's noise draws from the seed's own ``driver-noise``
-stream): the cylinder's friction (×0.8–1.2) and mass (×0.8–1.2), its placement along the
-fingers (±0.5 mm), the start (1.5°–3° of θ1 before the model's switch angle), and how the
-grasp is closed — at constant speed under the 3 A ceiling, or (half the sequences) by
+(:mod:`glbench.seeds`; the driver's noise draws from its ``driver-noise`` stream):
+the cylinder's friction (×0.8–1.2) and mass (×0.8–1.2), its placement along the fingers
+(±0.5 mm), the start (1.5°–3° of θ1 before the model's switch angle), and how the grasp
+is closed — at constant speed under the 3 A ceiling, or (half the sequences) by
 the force-feedback controller on the ``ms`` estimator to a set force drawn from
 :data:`SET_FORCE_N`: the closings the estimator will see in use, which slow down and
 stop as the force nears its set point.
@@ -25,10 +25,13 @@ Two sets, as the paper: the *LSTM set* (every family cylinder, ``per_object`` gr
 one speed; the paper: 16 × 100 at 60 rpm) and the *compensation set* (``per_object``
 grasps per object at each of several speeds; the paper: 50 at 50, 60, 70, 80 rpm).
 
-Beyond the paper, the LSTM set also holds parallel grasps (:data:`BLOCK`: a block pinched
-between the distal midpoints at a θ1 drawn from :data:`BLOCK_THETA1_DEG`, labelled
-parallel throughout): without contacts that do *not* switch the grasp, a classifier
-learns "the current rose", which the MS statistics already say.
+Beyond the paper, the LSTM set also holds parallel grasps, labelled parallel throughout,
+at the speeds of :data:`BLOCK_SPEEDS_RPM`: half :data:`BLOCK` (a printed block pinched
+between the distal midpoints at a θ1 drawn from :data:`BLOCK_THETA1_DEG`, its friction
+from :data:`BLOCK_FRICTION_RANGE`), half :data:`SENSOR` (the force sensor's ball-tipped
+posts on their sliding fixture at such a θ1, their faces' friction from that range):
+without contacts that do *not* switch the grasp, a classifier learns "the current
+rose", which the MS statistics already say.
 """
 
 from __future__ import annotations
@@ -48,8 +51,12 @@ from glbench.seeds import rng as random_stream
 from glbench.sensing.data import DATASET_FORMAT, Dataset, load_dataset
 
 __all__ = [
+    "BLOCK_FRICTION_RANGE",
+    "BLOCK_SPEEDS_RPM",
     "CONTACT_N",
     "DATASET_FORMAT",
+    "PINCHES",
+    "SENSOR",
     "Dataset",
     "SequenceSpec",
     "generate",
@@ -76,8 +83,22 @@ FORCE_FEEDBACK_SHARE = 0.5
 SET_FORCE_N = (30.0, 200.0)
 BLOCK = "block"
 """The object name of a parallel pinch sequence."""
+SENSOR = "sensor"
+"""The object name of a force-sensor pinch sequence."""
+PINCHES = (BLOCK, SENSOR)
+"""The parallel pinches of the LSTM set, in equal numbers: a printed block's face and the
+sensor's ball-tipped posts settle differently into the pads, and the current shows it
+(a model trained on blocks alone calls sensor squeezes enveloping: CHANGELOG)."""
 BLOCK_THETA1_DEG = (35.0, 85.0)
 """θ1 of a parallel pinch: the printed blocks of the pull-out bench, 11–100 mm thick."""
+BLOCK_FRICTION_RANGE = (0.3, 0.9)
+"""The pinched block's friction against the pads, drawn per sequence: a force sensor's
+face, a printed block, rubber (issue 16's held-out range); a pinch's current does not
+depend on it, but its contact's settling does."""
+BLOCK_SPEEDS_RPM = (50.0, 60.0, 70.0, 80.0)
+"""The speeds of the LSTM set's pinches: the paper's range, so that a pinch at any speed
+of it is seen not to switch (a model trained on pinches at 60 rpm alone calls pinches at
+78 rpm enveloping: issue 16)."""
 
 
 @dataclass(frozen=True)
@@ -127,32 +148,44 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
     from glbench.sensing.ms import MSEstimator
     from glbench.sim.fixtures import Holder
     from glbench.trials.loop import ControlLoop
-    from glbench.trials.pull import gl_block_bench, gl_cylinder_bench
+    from glbench.trials.pull import BLOCK_FRICTION, gl_block_bench, gl_cylinder_bench
+    from glbench.trials.squeeze import gl_robot_squeeze_bench
 
     rng = random_stream(spec.seed, "domain")  # the driver's noise draws from its own stream
     start_before = float(rng.uniform(*START_BEFORE_DEG))
     friction = float(rng.uniform(*FRICTION_SCALE))
-    if spec.object == BLOCK:
-        bench = gl_block_bench(
-            float(rng.uniform(*BLOCK_THETA1_DEG)), spec.speed_rpm, fidelity, spec.seed,
-            open_deg=start_before, friction_scale=friction,
-        )  # fmt: skip
+    held: int | None = None  # the object the fixture holds while the fingers close
+    if spec.object in PINCHES:
+        theta1_deg = float(rng.uniform(*BLOCK_THETA1_DEG))
+        face_friction = float(rng.uniform(*BLOCK_FRICTION_RANGE))
+        if spec.object == BLOCK:
+            pull = gl_block_bench(
+                theta1_deg, spec.speed_rpm, fidelity, spec.seed,
+                open_deg=start_before, friction_scale=face_friction / BLOCK_FRICTION,
+            )  # fmt: skip
+            bench, held = pull.squeeze, pull.obj
+        else:  # the sensor's posts are their own fixture
+            bench = gl_robot_squeeze_bench(
+                theta1_deg, spec.speed_rpm, fidelity, spec.seed, open_deg=start_before, face_friction=face_friction
+            )
     else:
-        bench = gl_cylinder_bench(
+        pull = gl_cylinder_bench(
             spec.object, spec.speed_rpm, fidelity, spec.seed,
             start_before_deg=start_before,
             radial_offset_m=float(rng.uniform(*RADIAL_OFFSET_M)),
             friction_scale=friction,
             mass_scale=float(rng.uniform(*MASS_SCALE)),
         )  # fmt: skip
+        bench, held = pull.squeeze, pull.obj
     force_feedback = bool(rng.uniform() < FORCE_FEEDBACK_SHARE)
     set_force = float(rng.uniform(*SET_FORCE_N)) if force_feedback else None
-    rig = bench.squeeze.rig
+    rig = bench.rig
     try:
-        Holder(rig.world, bench.obj)
+        if held is not None:
+            Holder(rig.world, held)
         loop = ControlLoop(rig, command=DriverCommand(speed_rpm=spec.speed_rpm, current_limit_a=CEILING_A))
         if set_force is not None:  # the force-feedback closing: ms and its controller
-            loop.drive(MSEstimator(bench.squeeze.setup), ForceFeedbackClose(set_force, spec.speed_rpm, CEILING_A))
+            loop.drive(MSEstimator(bench.setup), ForceFeedbackClose(set_force, spec.speed_rpm, CEILING_A))
         t: list[float] = []
         current: list[float] = []
         encoder: list[float] = []
@@ -192,8 +225,8 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
         "set_force_n": set_force,
         "speed_rpm": spec.speed_rpm,
         "seed": spec.seed,
-        "start_theta1_rad": float(bench.squeeze.setup.start_theta1_rad or math.nan),
-        "gap_m": float(bench.squeeze.setup.gap_m),
+        "start_theta1_rad": float(bench.setup.start_theta1_rad or math.nan),
+        "gap_m": float(bench.setup.gap_m),
         "true_switch_theta1_rad": critical,
         "t": np.asarray(t),
         "current_a": np.asarray(current),

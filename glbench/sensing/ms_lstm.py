@@ -10,7 +10,9 @@ Per tick:
    met the object;
 3. the streaming LSTM (:class:`~glbench.sensing.switch.SwitchDetector`): the first tick
    it labels enveloping is the switch; the critical θ1 there is compensated for speed
-   and size (Fig. 8) and held from then on.
+   and size (Fig. 8) and held from then on — unless the geometry rules it out: the
+   distal pads stood at the set-up's gap (:data:`PINCH_MARGIN_M`: the announced pinch),
+   or no object of the set-up's width can touch the proximal phalanx there.
 
 The force (one finger's summed normal force on the object):
 
@@ -76,6 +78,7 @@ from glbench.sensing.switch import Compensation, SwitchDetector
 __all__ = [
     "DEFAULT_MODEL_PATH",
     "MODEL_FORMAT",
+    "PINCH_MARGIN_M",
     "EnvelopingForce",
     "MSLSTMEstimator",
     "MSLSTMModel",
@@ -93,6 +96,12 @@ MODEL_KIND = "glbench-ms-lstm"
 MIN_ARM_FRACTION = 0.1
 """A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
 Eq. 34 singular, the paper's k1·k2·k3 ≠ 0)."""
+PINCH_MARGIN_M = 0.004
+"""A switch the LSTM reports where the distal pads stood within 4 mm of the set-up's gap
+(the encoder's pad gap at the switch, :attr:`SwitchReading.size_m`) is the pinch the
+set-up announced, not a switch, and is rejected: when a phalanx other than the distal
+meets an object first, the distal pads stand wider than it — over the graded cylinders
+by 7.7 mm (the 60° one) to 18.7 mm (30°), so 4 mm is about half the least of them."""
 DEFAULT_MODEL_PATH = data_dir("assets") / "sensing" / "ms_lstm.pt"
 """The trained model shipped with glbench (``glbench sensing train`` writes it)."""
 
@@ -385,6 +394,8 @@ class MSLSTMEstimator:
         self.detector = SwitchDetector(self.model.lstm.streamer(), self.path, self.model.compensation, params)
         self._inputs = len(self.model.lstm.inputs)  # a prefix of FEATURES
         self.contact_theta1_rad: float | None = None
+        self.contact_t: float | None = None
+        """The (delayed) time of the MS surge, the first contact."""
         self._line: ForceLine | None = None
         self._enveloping: EnvelopingForce | None = None
 
@@ -392,13 +403,17 @@ class MSLSTMEstimator:
         """One tick (see the module's docs)."""
         feat = self.features.update(reading)
         f = feat.filtered
+        if self.contact_theta1_rad is None and self._enveloping is None and self.statistics.update(f.t, f.current_a):
+            self.contact_theta1_rad, self.contact_t = self.path.theta1(f.encoder_rad), f.t
         if self.detector.switch is None:
-            self.detector.update(f.t, feat.values[: self._inputs], f.encoder_rad)
+            self.detector.update(f.t, feat.values[: self._inputs], f.encoder_rad, self.contact_t)
         switch = self.detector.switch
         if switch is not None:
             ta = self._crank.theta_a(f.encoder_rad)
             if self._enveloping is None:  # the switch's tick
                 try:
+                    if switch.size_m < self.setup.gap_m + PINCH_MARGIN_M:
+                        raise ParameterError("setup.gap_m", "the distal pads met the set-up's object: a pinch")
                     self._enveloping = EnvelopingForce(switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor)
                 except ParameterError:  # the geometry rules the switch out: stay parallel
                     self.detector.rejected, self.detector.switch = switch, None
@@ -407,8 +422,6 @@ class MSLSTMEstimator:
             force = self._enveloping.force_n(ta, f.current_a)
             return Estimate(reading.t, force, mode="enveloping", theta1_rad=switch.theta1_rad)
         theta1 = self.path.theta1(f.encoder_rad)
-        if self.contact_theta1_rad is None and self.statistics.update(f.t, f.current_a):
-            self.contact_theta1_rad = theta1
         if self.contact_theta1_rad is None:
             return Estimate(reading.t, 0.0, mode="parallel", theta1_rad=theta1)
         # parallel: the statics at the present θ1 (a compliant object lets the pads close on)

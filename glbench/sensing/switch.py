@@ -171,6 +171,9 @@ class SwitchReading:
         speed_rpm: the closing speed before it [rpm].
         size_m: the distal pads' gap at the raw θ1 [m].
         theta1_rad: the compensated critical θ1 [rad].
+        approach_speed_rpm: the closing speed before the first contact, if the estimator
+            saw the contact before the switch's run began (else ``speed_rpm``) [rpm]: the
+            speed the domain check reads.
     """
 
     t: float
@@ -178,6 +181,7 @@ class SwitchReading:
     speed_rpm: float
     size_m: float
     theta1_rad: float
+    approach_speed_rpm: float
 
 
 class SwitchDetector:
@@ -203,7 +207,11 @@ class SwitchDetector:
     motor stops right at the contact) against 0."""
     SPEED_WINDOW_S = (0.10, 0.02)
     """The closing speed is the encoder's mean rate from 100 ms to 20 ms before the
-    switch: before the contact slows the motor."""
+    switch (what the compensation was fitted on), and the approach speed the same
+    window before the first contact, where the estimator saw one earlier (the MS
+    surge). The domain check reads the approach speed: a force-feedback close slows as
+    soon as its parallel estimate rises, so a switch the LSTM confirms some time after
+    the contact was read at the slowed speed, outside the domain, and rejected."""
 
     def __init__(
         self,
@@ -220,15 +228,17 @@ class SwitchDetector:
         self._history: deque[tuple[float, float]] = deque()
         self._t0: float | None = None
         self._run_start: tuple[float, float] | None = None  # (t, encoder) of the run's first tick
+        self._contact: tuple[float, float] | None = None  # (t, approach speed [rpm]) of the first contact
         self.switch: SwitchReading | None = None
         self.rejected: SwitchReading | None = None
         """A confirmed run outside the compensation's domain: the grasp is taken to stay
         parallel, and no further switch is looked for."""
         self.label = 0
 
-    def update(self, t: float, features: tuple[float, ...], encoder_rad: float) -> int:
+    def update(self, t: float, features: tuple[float, ...], encoder_rad: float, contact_t: float | None = None) -> int:
         """One tick: the (delayed) time, the LSTM's features in its order, the delayed
-        encoder; the tick's label.
+        encoder, and the (delayed) time of the first contact if the estimator has seen
+        one; the tick's label.
         """
         logit = self.streamer.step(*features)
         self.label = int(logit > 0.0)
@@ -240,6 +250,8 @@ class SwitchDetector:
         keep = self.SPEED_WINDOW_S[0] + self.CONFIRM_S
         while self._history and self._history[0][0] < t - keep - 1e-9:
             self._history.popleft()
+        if contact_t is not None and self._contact is None:
+            self._contact = (contact_t, self._speed_rpm(contact_t))
         if not (self.label and t - self._t0 >= self.WARMUP_S):
             self._run_start = None
             return self.label
@@ -250,10 +262,12 @@ class SwitchDetector:
             raw = self.path.theta1(encoder_run)
             size = float(parallel_gap(self.params, raw))
             speed = self._speed_rpm(t_run)
+            contact = self._contact
+            approach = contact[1] if contact is not None and contact[0] < t_run else speed
             lo, hi = parallel_theta1_range(self.params)
             theta1 = min(max(raw - self.compensation.deviation_rad(speed, size), lo), hi)
-            reading = SwitchReading(t_run, raw, speed, size, theta1)
-            if self.compensation.covers(speed, size):
+            reading = SwitchReading(t_run, raw, speed, size, theta1, approach)
+            if self.compensation.covers(approach, size):
                 self.switch = reading
             else:  # outside what it learned (a compliant object, 300 rpm): no switch believed
                 self.rejected = reading

@@ -25,7 +25,7 @@ from glbench.sensing.data import Dataset
 from glbench.sensing.features import batch_features
 from glbench.sensing.filters import CurrentPipeline
 from glbench.sensing.lstm import FEATURES, PAPER_INPUTS, ModeLSTM
-from glbench.sensing.ms import ParallelPath
+from glbench.sensing.ms import CurrentStatistics, ParallelPath
 from glbench.sensing.switch import Compensation, SwitchDetector
 
 __all__ = [
@@ -162,8 +162,12 @@ def detect(
     """
     start = seq.facts["start_theta1_rad"]
     detector = SwitchDetector(model.streamer(), ParallelPath(params, start), compensation, params)
+    statistics, contact_t = CurrentStatistics(), None  # the MS surge, as the estimator sees it
     for k in range(len(seq.y)):
-        detector.update(float(seq.t[k]), tuple(float(v) for v in seq.x[k]), float(seq.encoder_rad[k]))
+        t = float(seq.t[k])
+        if contact_t is None and statistics.update(t, float(seq.x[k][0])):  # x[:, 0]: the filtered current
+            contact_t = t
+        detector.update(t, tuple(float(v) for v in seq.x[k]), float(seq.encoder_rad[k]), contact_t)
         if detector.switch is not None:
             break
     return detector

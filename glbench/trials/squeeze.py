@@ -73,13 +73,26 @@ def squeeze_bench(
     return g.squeeze_bench(pose, speed, fidelity, seed)  # type: ignore[arg-type]
 
 
-def gl_robot_squeeze_bench(theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> SqueezeBench:
-    """GL-Robot on the force sensor whose centre meets the distal midpoints at θ1 (Fig. 10-A)."""
+def gl_robot_squeeze_bench(
+    theta1_deg: float,
+    speed_rpm: float,
+    fidelity: str,
+    seed: int,
+    *,
+    open_deg: float = 1.5,
+    face_friction: float = 0.0,
+) -> SqueezeBench:
+    """GL-Robot on the force sensor whose centre meets the distal midpoints at θ1 (Fig. 10-A),
+    the fingers starting ``open_deg`` of θ1 open of it; the sensor's faces frictionless
+    (the bench's) or with friction ``face_friction`` (the sensing dataset's pinches).
+    """
     from glbench.mechanism.workspace import parallel_gap
     from glbench.sim.agreement import pinch_rig
     from glbench.sim.instruments import ForceSensor, quantise
 
-    rig = pinch_rig(theta1_deg, fidelity=fidelity, seed=seed, noise=True)
+    rig = pinch_rig(
+        theta1_deg, fidelity=fidelity, seed=seed, noise=True, friction=face_friction, start_offset_deg=open_deg
+    )
     assert rig.obj is not None
     gap = float(parallel_gap(rig.robot.params, math.radians(theta1_deg)))
 
@@ -89,7 +102,7 @@ def gl_robot_squeeze_bench(theta1_deg: float, speed_rpm: float, fidelity: str, s
         mean = 0.5 * sum(truth.contacts[f]["distal"].normal_n for f in ("r", "l"))
         return quantise(mean, ForceSensor.RESOLUTION_N)
 
-    start = max(rig.robot.params.theta1_min_rad, math.radians(theta1_deg - 1.5))  # pinch_rig's start
+    start = max(rig.robot.params.theta1_min_rad, math.radians(theta1_deg - open_deg))  # pinch_rig's start
     return SqueezeBench(rig, GraspSetup(gap, start), force, speed_rpm)
 
 
