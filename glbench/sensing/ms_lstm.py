@@ -410,12 +410,13 @@ class MSLSTMEstimator:
         switch = self.detector.switch
         if switch is not None:
             ta = self._crank.theta_a(f.encoder_rad)
-            if self._enveloping is None:  # the switch's tick
-                try:
-                    if switch.size_m < self.setup.gap_m + PINCH_MARGIN_M:
-                        raise ParameterError("setup.gap_m", "the distal pads met the set-up's object: a pinch")
-                    self._enveloping = EnvelopingForce(switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor)
-                except ParameterError:  # the geometry rules the switch out: stay parallel
+            if self._enveloping is None:  # the switch's tick: unless the geometry rules it out
+                if switch.size_m >= self.setup.gap_m + PINCH_MARGIN_M:  # not the announced pinch
+                    with contextlib.suppress(ParameterError):  # no such object touches the proximal there
+                        self._enveloping = EnvelopingForce(
+                            switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor
+                        )
+                if self._enveloping is None:  # stay parallel
                     self.detector.rejected, self.detector.switch = switch, None
         if self._enveloping is not None:
             assert switch is not None
