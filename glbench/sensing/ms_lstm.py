@@ -11,7 +11,8 @@ Per tick:
 3. the streaming LSTM (:class:`~glbench.sensing.switch.SwitchDetector`): the first tick
    it labels enveloping is the switch; the critical θ1 there is compensated for speed
    and size (Fig. 8) and held from then on — unless the geometry rules it out: the
-   distal pads stood at the set-up's gap (:data:`PINCH_MARGIN_M`: the announced pinch),
+   distal pads stood at the set-up's gap (:data:`~glbench.sensing.switch.PINCH_MARGIN_M`:
+   the announced pinch),
    or no object of the set-up's width can touch the proximal phalanx there.
 
 The force (one finger's summed normal force on the object):
@@ -78,7 +79,6 @@ from glbench.sensing.switch import Compensation, SwitchDetector
 __all__ = [
     "DEFAULT_MODEL_PATH",
     "MODEL_FORMAT",
-    "PINCH_MARGIN_M",
     "EnvelopingForce",
     "MSLSTMEstimator",
     "MSLSTMModel",
@@ -96,12 +96,6 @@ MODEL_KIND = "glbench-ms-lstm"
 MIN_ARM_FRACTION = 0.1
 """A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
 Eq. 34 singular, the paper's k1·k2·k3 ≠ 0)."""
-PINCH_MARGIN_M = 0.004
-"""A switch the LSTM reports where the distal pads stood within 4 mm of the set-up's gap
-(the encoder's pad gap at the switch, :attr:`SwitchReading.size_m`) is the pinch the
-set-up announced, not a switch, and is rejected: when a phalanx other than the distal
-meets an object first, the distal pads stand wider than it — over the graded cylinders
-by 7.7 mm (the 60° one) to 18.7 mm (30°), so 4 mm is about half the least of them."""
 DEFAULT_MODEL_PATH = data_dir("assets") / "sensing" / "ms_lstm.pt"
 """The trained model shipped with glbench (``glbench sensing train`` writes it)."""
 
@@ -391,7 +385,9 @@ class MSLSTMEstimator:
         self._crank = _CrankFromEncoder(params, self.path)
         self.features = FeatureStream()
         self.statistics = CurrentStatistics()
-        self.detector = SwitchDetector(self.model.lstm.streamer(), self.path, self.model.compensation, params)
+        self.detector = SwitchDetector(
+            self.model.lstm.streamer(), self.path, self.model.compensation, params, object_gap_m=setup.gap_m
+        )
         self._inputs = len(self.model.lstm.inputs)  # a prefix of FEATURES
         self.contact_theta1_rad: float | None = None
         self.contact_t: float | None = None
@@ -410,13 +406,10 @@ class MSLSTMEstimator:
         switch = self.detector.switch
         if switch is not None:
             ta = self._crank.theta_a(f.encoder_rad)
-            if self._enveloping is None:  # the switch's tick: unless the geometry rules it out
-                if switch.size_m >= self.setup.gap_m + PINCH_MARGIN_M:  # not the announced pinch
-                    with contextlib.suppress(ParameterError):  # no such object touches the proximal there
-                        self._enveloping = EnvelopingForce(
-                            switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor
-                        )
-                if self._enveloping is None:  # stay parallel
+            if self._enveloping is None:  # the switch's tick
+                try:
+                    self._enveloping = EnvelopingForce(switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor)
+                except ParameterError:  # the geometry rules the switch out: stay parallel
                     self.detector.rejected, self.detector.switch = switch, None
         if self._enveloping is not None:
             assert switch is not None
