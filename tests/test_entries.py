@@ -224,15 +224,16 @@ def test_current_linear_errs_off_its_calibration_pose_and_the_model_does_not():
 
 
 def test_the_multi_point_squeeze_exposes_the_parallel_assumption():
-    # wrapped around a cylinder, GL-Robot's phalanges press far harder than the parallel
-    # statics the model estimator assumes; closing on the true force, the oracle lands near it
+    # wrapped around a cylinder (the intermediate and the distal pressing, the distal
+    # sliding on it as it turns in), GL-Robot's grip is not the parallel statics the model
+    # estimator assumes; closing on the true force, the oracle lands near it
     kind = KINDS["squeeze"]
     params = kind.validate("t", {"grasp": "enveloping", "theta1_deg": [40.0], "set_force_n": [150.0]})
     assert kind.points(params, parse_entry("parallel-jaw/current-linear/current-limit")) == []
     model = parse_entry("gl-robot/model/current-limit")
     (point,) = kind.points(params, model)
     r = kind.run(params, point, 1, "transmission", model)
-    assert r.outcome == "success" and r.figures["measured_force_n"] > 1.3 * 150.0, r
+    assert r.outcome == "success" and r.figures["deviation_rate"] > 0.15, r
     oracle = parse_entry("gl-robot/oracle/force-feedback")
     r = kind.run(params, point, 1, "transmission", oracle)
     assert r.outcome == "success" and abs(r.figures["deviation_rate"]) < 0.1, r

@@ -200,21 +200,49 @@ def test_a_switch_confirmed_after_the_close_slowed_is_judged_at_its_approach_spe
 
 
 def test_the_proximal_arm_of_a_cylinder():
-    """A cylinder of the family touches the proximal pad where the closing model says."""
+    """A proximal-first cylinder touches the proximal pad where the closing model says."""
     from glbench.mechanism.closing import (
         Circle,
         _contacts,  # the model's own contact arm
         first_contact,
     )
-    from glbench.objects.family import CENTER_HEIGHT_M, radius_for_switch
+    from glbench.objects.family import placement
 
-    for deg in (30, 44, 60):
-        radius, _ = radius_for_switch(deg)
-        circle = Circle(0.0, CENTER_HEIGHT_M, radius)
+    for deg in (30, 32, 34):  # the graded cylinders placed for case 3
+        radius = placement(deg).radius_m
+        circle = Circle(0.0, placement(deg).center_height_m, radius)
         case, theta1 = first_contact(P, circle)
         assert case == 3
         contact = _contacts(P, circle.in_finger_frame(P), (theta1, P.alpha_parallel_rad - theta1, 0.0), (1,))[0]
         assert proximal_arm(P, theta1, radius) == pytest.approx(contact.arm_m, abs=1e-4)
+
+
+def test_the_enveloping_force_is_the_models_wrap_on_every_graded_cylinder():
+    """The estimator's enveloping force at the model's closed wrap, with the current that
+    gives τa there, is the model's summed contact force (grasp_statics) on each graded
+    cylinder, case 2 (intermediate and distal) and case 3 (proximal and distal) alike."""
+    from glbench.driver.motor import DEFAULT_MOTOR
+    from glbench.mechanism.closing import Circle, close_on, grasp_statics
+    from glbench.mechanism.drive import actuator_torque
+    from glbench.mechanism.kinematics import crank_angle
+    from glbench.objects.family import placement
+    from glbench.sensing.ms_lstm import EnvelopingForce
+
+    for deg in (30, 36, 40, 45, 50, 55, 60):
+        where = placement(deg)
+        wrap = close_on(P, Circle(0.0, where.center_height_m, where.radius_m))
+        t1 = where.switch_theta1_rad
+        at_switch = float(crank_angle(P, t1, P.alpha_parallel_rad - t1, 0.0))
+        enveloping = EnvelopingForce(t1, 2.0 * where.radius_m, at_switch)
+        assert enveloping.case == where.case
+        for tau_a in (10.0, 20.0):  # the first phalanx and the distal pressing (case 2: over 5 %)
+            forces = grasp_statics(P, wrap, tau_a).forces_n
+            first = 1 if where.case == 2 else 0
+            assert forces[1 - first] == 0.0 and forces[first] > 0.0 and forces[2] >= 0.0
+            assert where.case == 3 or forces[2] > 0.05 * forces.sum()
+            gain = float(actuator_torque(P, 1.0, wrap.theta_a_rad))
+            current = (tau_a / gain + DEFAULT_MOTOR.coulomb_friction_nm) / DEFAULT_MOTOR.torque_constant_nm_per_a
+            assert enveloping.force_n(wrap.theta_a_rad, current) == pytest.approx(forces.sum(), rel=0.02), (deg, tau_a)
 
 
 @pytest.fixture(scope="module")
@@ -223,6 +251,28 @@ def model_file(tiny_set, tmp_path_factory):
     path = tmp_path_factory.mktemp("model") / "m.pt"
     save_model(path, MSLSTMModel(r.model, r.compensation, {"note": "test"}))
     return path
+
+
+def test_a_case_2_switch_is_believed_once_the_distal_turns_in_and_a_pinch_never_is():
+    """At a graded cylinder's switch and at a block pinch of the same width the geometry
+    is the same (the set-up's width spans the upright intermediate pads): the wrap turns
+    the distal in past TURN_IN_RAD before it reaches the cylinder; the pinch, where the
+    crank stops, leaves it on its stop."""
+    from glbench.mechanism.closing import Circle, close_on
+    from glbench.mechanism.kinematics import crank_angle
+    from glbench.objects.family import placement
+    from glbench.sensing.ms_lstm import TURN_IN_RAD, EnvelopingForce
+
+    for deg in (36, 45, 60):
+        where = placement(deg)
+        t1 = where.switch_theta1_rad
+        at_switch = float(crank_angle(P, t1, P.alpha_parallel_rad - t1, 0.0))
+        enveloping = EnvelopingForce(t1, 2.0 * where.radius_m, at_switch)
+        assert enveloping.case == 2
+        assert enveloping.distal_angle_rad(at_switch) == pytest.approx(0.0, abs=1e-6)  # the pinch: stalled here
+        wrap = close_on(P, Circle(0.0, where.center_height_m, where.radius_m))
+        turned = enveloping.distal_angle_rad(wrap.theta_a_rad)  # the table: 64 crank angles
+        assert 3.0 * TURN_IN_RAD < turned == pytest.approx(wrap.theta_rad[2], abs=math.radians(0.2))
 
 
 def test_the_model_file_round_trips(model_file):

@@ -18,7 +18,7 @@ from glbench.mechanism import DEFAULT_PARAMS
 from glbench.mechanism.closing import Circle, first_contact
 from glbench.objects import ObjectSpecError, object_set
 from glbench.objects.build import HULL_MARGIN_M, build, shrunk_hull
-from glbench.objects.family import CENTER_HEIGHT_M, FAMILY_DEG, HELD_OUT_DEG
+from glbench.objects.family import FAMILY_DEG, HELD_OUT_DEG
 from glbench.objects.grasp import closing_interval
 from glbench.objects.registry import ObjectSet, stale_objects
 from glbench.objects.spec import GraspSpec, load_spec, parse_spec
@@ -89,8 +89,10 @@ def test_graded_cylinders_switch_where_their_specs_say_by_the_model():
             spec = OBJECTS.spec(name)
             assert spec.mode_switch is not None
             r = 0.5 * spec.size_m[0]
-            case, theta1 = first_contact(DEFAULT_PARAMS, Circle(0.0, CENTER_HEIGHT_M, r))  # type: ignore[misc]
-            assert case == 3  # proximal first: the grasp switches to enveloping
+            circle = Circle(0.0, spec.mode_switch.center_height_m, r)
+            case, theta1 = first_contact(DEFAULT_PARAMS, circle)  # type: ignore[misc]
+            # the intermediate first (case 2) where a cylinder can fit that way, the proximal at 30°–34°
+            assert case == (3 if spec.mode_switch.theta1_rad < math.radians(34.5) else 2)
             assert math.degrees(theta1) == pytest.approx(math.degrees(spec.mode_switch.theta1_rad), abs=0.01)
             got.append(round(math.degrees(spec.mode_switch.theta1_rad)))
         assert sorted(got) == list(expected)

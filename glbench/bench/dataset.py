@@ -7,8 +7,8 @@ fixture, from a little before the switch to :data:`POST_S` after the first conta
 Stored per tick: what the driver reports (time, current, encoder, encoder speed — the
 only inputs the estimator will see) and the label the paper gives each step: parallel (0)
 until the true θ1 reaches the object's critical angle, enveloping (1) from then on. The
-critical angle is where the simulated grasp switches — θ1 at the first proximal
-contact above :data:`CONTACT_N` (ground truth: it lives here, in ``bench``; ``sensing``
+critical angle is where the simulated grasp switches — θ1 at the first proximal or
+intermediate contact above :data:`CONTACT_N` (ground truth: it lives here, in ``bench``; ``sensing``
 reads only the arrays). Stored per sequence: the object, speed, seed, the θ1 the
 encoder was homed at, and the true critical θ1.
 
@@ -66,9 +66,9 @@ __all__ = [
 ]
 
 CONTACT_N = 0.5
-"""A proximal contact counts from 0.5 N (as the mode-switch kind)."""
+"""A proximal or intermediate contact counts from 0.5 N (as the mode-switch kind)."""
 POST_S = 0.3
-"""The sequence runs 0.3 s past the first proximal contact: the wrap's current rise
+"""The sequence runs 0.3 s past the first contact of any phalanx: the wrap's current rise
 (~40 ms to full at 60 rpm, measured) and a stretch of enveloping labels after it."""
 CEILING_A = 3.0
 """The closing's current limit: the driver's 3 A continuous rating (never reached in
@@ -190,7 +190,7 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
         current: list[float] = []
         encoder: list[float] = []
         velocity: list[float] = []
-        contact_index: int | None = None  # the first proximal contact: the switch
+        contact_index: int | None = None  # the first proximal or intermediate contact: the switch
         touch_index: int | None = None  # the first contact of any phalanx
         critical: float | None = None
 
@@ -208,7 +208,7 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
                     and max(c.normal_n for f in FINGERS for c in truth.contacts[f].values()) > CONTACT_N
                 ):
                     touch_index = i
-                if max(truth.contacts[f]["proximal"].normal_n for f in FINGERS) > CONTACT_N:
+                if truth.switch_contact_n() > CONTACT_N:
                     contact_index, critical = i, float(truth.theta_rad["r"][0])
 
         loop.observers.append(record)

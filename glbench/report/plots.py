@@ -309,7 +309,13 @@ def draw_switch_traces(traces: Sequence[SwitchTrace]) -> Figure:
         ax.fill_between(tr.t_s, 0.0, top, where=list(tr.enveloping), color="C1", alpha=0.15, step="post",
                         label="estimator: enveloping")  # fmt: skip
         if tr.true_switch_s is not None:
-            ax.axvline(tr.true_switch_s, color="k", ls=":", lw=1.0, label="true switch (first proximal contact)")
+            ax.axvline(
+                tr.true_switch_s,
+                color="k",
+                ls=":",
+                lw=1.0,
+                label="true switch (first proximal or intermediate contact)",
+            )
         if tr.detected_s is not None:
             ax.axvline(tr.detected_s, color="C3", lw=1.0, label="detected switch")
         elif tr.true_switch_s is not None:

@@ -8,8 +8,9 @@ own: the headline entry's first parallel squeeze and its first mode-switch closi
 (:func:`switch_traces`: a block pinch and the mode-switch task's first cylinder, at its
 speed and set force and the run's seed and fidelity; 2 × :data:`RUN_S` of simulated
 time). A trace holds what the driver reported and what the estimator said (the
-estimate's mode), and the ground-truth first proximal contact (the true switch) for
-comparison; the true switch is read from the simulator, never by the estimator.
+estimate's mode), and the ground-truth first proximal or intermediate contact (the true
+switch) for comparison; the true switch is read from the simulator, never by the
+estimator.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ class SwitchTrace:
         current_a: the driver's current [A].
         enveloping: per tick, whether the estimator said ``enveloping``.
         detected_s: when the estimator first said ``enveloping`` [s], or None.
-        true_switch_s: the first proximal contact (ground truth) [s], or None.
+        true_switch_s: the first proximal or intermediate contact (ground truth) [s], or None.
     """
 
     label: str
@@ -102,7 +103,7 @@ def _close(bench: Any, label: str, force_n: float, speed_rpm: float) -> SwitchTr
             enveloping.append(loop.estimate is not None and loop.estimate.mode == "enveloping")
             if true_switch is None:
                 truth = rig.truth()
-                if max(truth.contacts[f]["proximal"].normal_n for f in ("r", "l")) > ModeSwitch.CONTACT_N:
+                if truth.switch_contact_n() > ModeSwitch.CONTACT_N:
                     true_switch = reading.t
 
         loop.observers.append(observe)
@@ -149,8 +150,10 @@ def traces_from_run(results: Path, report: dict[str, Any]) -> list[SwitchTrace] 
         t = columns["t"][rows]
         enveloping = columns["estimate_mode"][rows] == "enveloping"
         zero = np.zeros(len(columns["t"]))
-        proximal = np.maximum(columns.get("r_proximal_normal_n", zero), columns.get("l_proximal_normal_n", zero))
-        touched = np.flatnonzero(proximal[rows] > ModeSwitch.CONTACT_N)
+        switching = np.max(
+            [columns.get(f"{f}_{p}_normal_n", zero) for f in ("r", "l") for p in ("proximal", "intermediate")], axis=0
+        )  # a proximal or intermediate contact switches the grasp
+        touched = np.flatnonzero(switching[rows] > ModeSwitch.CONTACT_N)
         point = ", ".join(f"{k} {v}" for k, v in trial["point"].items())
         out.append(
             SwitchTrace(

@@ -10,12 +10,14 @@ Per tick:
    met the object;
 3. the streaming LSTM (:class:`~glbench.sensing.switch.SwitchDetector`): the first tick
    it labels enveloping is the switch; the critical θ1 there is compensated for speed
-   and size (Fig. 8) and held from then on — unless the geometry rules it out: the
-   distal pads stood at the set-up's gap (:data:`~glbench.sensing.switch.PINCH_MARGIN_M`:
-   the announced pinch),
-   or no object of the set-up's width can touch the proximal phalanx there.
+   and size (Fig. 8) and held from then on — unless the geometry rules it out: no
+   object of the set-up's width can touch the intermediate or the proximal phalanx
+   there. A switch on the intermediate (case 2) is believed once the distal has turned
+   in (:data:`TURN_IN_RAD`): a block pinched between the distal pads has the same
+   geometry at the contact, but there the motor stalls with the distal on its stop.
 
-The force (one finger's summed normal force on the object):
+The force (one finger's summed normal force on the object, as the cylinder dynamometer
+of the paper's multi-point set-up, Fig. 10-D, reads it):
 
 * no surge, no switch: 0 (nothing touched);
 * surge, parallel: Eq. 34 in parallel mode at the present θ1 from the encoder with τa
@@ -24,19 +26,31 @@ The force (one finger's summed normal force on the object):
 * enveloping: θ1 fixed at the compensated switch angle, θ2 on the rocker plate's stop
   and θ3 from the actuator position (the crank angle from the encoder through the
   lead screw and slider-crank, then the actuation loop closed with θ1, θ2 locked:
-  :func:`~glbench.mechanism.kinematics.theta3_from_actuator`), and the proximal contact
-  force with the intermediate and distal phalanges out of contact and τa from the
-  current. That force is the power balance over the one motion the grasp leaves
-  (:func:`~glbench.mechanism.statics.constrained_contact_forces`): θ1 turning with the
-  intermediate kept on the rocker plate's stop (θ̇2 = −θ̇1) and θ3 held where the
-  loop puts it — not the paper's row-and-column deletion, which ignores the stop and
-  leaves θ1 turning alone. The proximal contact arm k1 is where a cylinder of the
-  set-up's width, on the centreline, touches the proximal phalanx at the switch
-  angle. A contact on the intermediate or distal phalanx is not modelled.
+  :func:`~glbench.mechanism.kinematics.theta3_from_actuator`), τa from the current, and
+  the contact forces by the power balance over the motions the grasp leaves
+  (:func:`~glbench.mechanism.statics.constrained_contact_forces`). Which phalanx met
+  the object follows from the switch angle and the set-up's width
+  (:class:`EnvelopingForce`):
+
+  - the intermediate (case 2, the paper's common one): an object of that width spans
+    the upright intermediate pads at the switch. The distal turns in and presses where
+    a cylinder of that width touches its pad line at the present θ3
+    (:func:`disc_arms`); the motions left are θ1 turning with θ2 against it on the
+    rocker plate's stop, and θ3. The first gives the intermediate's force whatever its
+    contact arm (k2 drops out of that balance), the second the distal's. Until the
+    wrap's statics puts a positive force on the distal, it has not reached the object:
+    the intermediate's force with θ3 held where the loop puts it.
+  - the proximal (case 3): the proximal contact force with the intermediate and distal
+    phalanges out of contact: θ1 turning with the intermediate kept on the rocker
+    plate's stop (θ̇2 = −θ̇1) and θ3 held where the loop puts it — not the paper's
+    row-and-column deletion, which ignores the stop and leaves θ1 turning alone. The
+    proximal contact arm k1 is where a cylinder of the set-up's width, on the
+    centreline, touches the proximal phalanx at the switch angle. A contact on the
+    intermediate or distal phalanx after it is not modelled.
 
 The force is affine in the current at each crank angle; at the switch the estimator
 tabulates the two coefficients over the crank's remaining travel, so that a tick costs
-two interpolations.
+two interpolations (four in case 2, where the distal's own force picks the branch).
 
 The model file (:func:`load_model`) holds the LSTM's state dict, the compensation,
 metadata and the SHA-256 of them all; it is read with ``torch.load(weights_only=True)``,
@@ -53,7 +67,7 @@ import json
 import math
 import os
 import pathlib
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -68,7 +82,7 @@ from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.drive import actuator_torque
 from glbench.mechanism.kinematics import nut_position, theta3_from_actuator
 from glbench.mechanism.statics import Stop, constrained_contact_forces
-from glbench.mechanism.workspace import crank_travel, pad_faces
+from glbench.mechanism.workspace import crank_travel, pad_faces, parallel_gap
 from glbench.sensing.base import Estimate, GraspSetup
 from glbench.sensing.features import FeatureStream
 from glbench.sensing.lstm import FEATURES, PAPER_INPUTS, ModeLSTM
@@ -83,11 +97,13 @@ __all__ = [
     "MSLSTMEstimator",
     "MSLSTMModel",
     "content_sha256",
+    "disc_arms",
     "load_model",
     "model_in_use",
     "save_model",
     "use_model",
     "using_model",
+    "wrap_arms",
 ]
 
 MODEL_FORMAT = 2
@@ -95,7 +111,19 @@ MODEL_FORMAT = 2
 MODEL_KIND = "glbench-ms-lstm"
 MIN_ARM_FRACTION = 0.1
 """A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
-Eq. 34 singular, the paper's k1·k2·k3 ≠ 0)."""
+Eq. 34 singular, the paper's k1·k2·k3 ≠ 0); a distal contact arm is kept above a tenth
+of L3 for the same reason."""
+TURN_IN_RAD = math.radians(3.0)
+"""A case-2 switch is believed once the distal has turned in by 3° (θ3 from the encoder
+with θ1 and θ2 locked at the compensated switch angle): the intermediate-first wrap
+turns it in by 11°–16° before it reaches the graded cylinders, while a block pinched
+between the distal pads — as wide as it spans the intermediate pads, the same geometry
+at the contact — holds the distal on its stop and stalls the motor. (The crank still
+creeps under a 175–200 N pinch: the CHANGELOG gives how many pinches read past it.)"""
+CASE2_RADIUS_TOLERANCE_M = 0.002
+"""A switch is case 2 (the intermediate met the object first) where the set-up's radius
+is within 2 mm of the one that spans the upright intermediate pads at the switch angle
+(about 2° of θ1 at the family's angles, twenty times the compensated angle's error)."""
 DEFAULT_MODEL_PATH = data_dir("assets") / "sensing" / "ms_lstm.pt"
 """The trained model shipped with glbench (``glbench sensing train`` writes it)."""
 
@@ -260,8 +288,13 @@ def _load_cached(path_str: str, size: int, mtime_ns: int) -> MSLSTMModel:
 
 
 class EnvelopingForce:
-    """The proximal contact force after the switch as a function of crank angle and
-    current, tabulated over the crank's travel from the switch (see the module's docs).
+    """One finger's summed normal force after the switch as a function of crank angle
+    and current, tabulated over the crank's travel from the switch (see the module's
+    docs). Which phalanx met the object first follows from the switch angle and the
+    set-up's width: a cylinder that spans the gap between the upright intermediate pads
+    at θ1 — the parallel gap there, within 2 × :data:`CASE2_RADIUS_TOLERANCE_M` — met the
+    intermediate (case 2), one that reaches the proximal pad's line from the centreline
+    met the proximal (case 3).
 
     Args:
         theta1_rad: the compensated critical θ1 [rad].
@@ -270,8 +303,8 @@ class EnvelopingForce:
         samples: table points.
 
     Raises:
-        ParameterError: if such an object cannot touch the proximal phalanx there (the
-            estimator then keeps the grasp parallel).
+        ParameterError: if such an object can touch neither phalanx there (the estimator
+            then keeps the grasp parallel).
     """
 
     def __init__(
@@ -283,12 +316,17 @@ class EnvelopingForce:
         motor: MotorParams = DEFAULT_MOTOR,
         samples: int = 64,
     ) -> None:
-        self.k1_m = proximal_arm(params, theta1_rad, 0.5 * width_m)
-        if not MIN_ARM_FRACTION * params.l1_m <= self.k1_m <= params.l1_m:
+        radius = 0.5 * width_m
+        # the intermediate pads stand on the distal pads' line in parallel mode: an object
+        # that spans them at θ1 is as wide as the parallel gap there
+        spans = abs(radius - 0.5 * float(parallel_gap(params, theta1_rad))) <= CASE2_RADIUS_TOLERANCE_M
+        self.case = 2 if spans else 3
+        self.k1_m = proximal_arm(params, theta1_rad, radius)
+        if self.case == 3 and not MIN_ARM_FRACTION * params.l1_m <= self.k1_m <= params.l1_m:
             raise ParameterError(
                 "setup.gap_m",
-                f"a {width_m * 1e3:.1f} mm object cannot touch the proximal phalanx at θ1 = "
-                f"{math.degrees(theta1_rad):.1f}° (k1 = {self.k1_m * 1e3:.1f} mm)",
+                f"a {width_m * 1e3:.1f} mm object can touch neither the intermediate nor the proximal phalanx at "
+                f"θ1 = {math.degrees(theta1_rad):.1f}° (k1 = {self.k1_m * 1e3:.1f} mm)",
             )
         theta2 = params.alpha_parallel_rad - theta1_rad
         _, top = crank_travel(params)
@@ -303,29 +341,56 @@ class EnvelopingForce:
                 ok[i] = False
         last = int(np.argmin(ok)) if not ok.all() else samples
         grid, theta3 = grid[: max(last, 1)], np.maximum(theta3[: max(last, 1)], params.theta3_min_rad)
-        k = np.array([self.k1_m, 0.0, 0.0])
-        stops = (Stop.PARALLELOGRAM, Stop.THETA3_HELD)  # θ3 held where the loop puts it
-
-        def f1(tau_a: np.ndarray) -> np.ndarray:
-            out = constrained_contact_forces(
-                params, tau_a, np.full_like(grid, theta1_rad), np.full_like(grid, theta2), theta3,
-                k, (True, False, False), stops,
-            )  # fmt: skip
-            return np.asarray(out.forces_n[..., 0])
-
-        # τa = g(θa)·(kt·i − dry friction): the force is affine in the current
+        t1, t2 = np.full_like(grid, theta1_rad), np.full_like(grid, theta2)
+        # τa = g(θa)·(kt·i − dry friction): every force is affine in the current
         gain = np.asarray(actuator_torque(params, 1.0, grid))
-        f_at_0 = f1(np.zeros_like(grid))
-        f_per_tau = f1(np.ones_like(grid)) - f_at_0
         kt, c = motor.torque_constant_nm_per_a, motor.coulomb_friction_nm
-        self.theta_a = grid
-        self.slope_n_per_a = f_per_tau * gain * kt
-        self.offset_n = f_at_0 - f_per_tau * gain * c
+
+        def affine(forces: Callable[[np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+            """(offset [N], slope [N/A]) of ``forces(τa)`` in the current."""
+            at_0 = forces(np.zeros_like(grid))
+            per_tau = forces(np.ones_like(grid)) - at_0
+            return at_0 - per_tau * gain * c, per_tau * gain * kt
+
+        self.theta_a, self.theta3_rad = grid, theta3
+        # the first phalanx on the object and the rocker plate's stop; the distal turns in
+        # and presses where the cylinder touches its pad line
+        first = 2 if self.case == 2 else 1  # the intermediate (case 2) or the proximal (case 3)
+        arms = np.array([wrap_arms(params, self.case, theta1_rad, radius, a) for a in theta3])
+        k = np.zeros((len(grid), 3))
+        k[:, first - 1], k[:, 2] = arms[:, 0], arms[:, 1]
+        alone = (first == 1, first == 2, False)
+
+        both = (first == 1, first == 2, True)
+
+        def wrapped(tau_a: np.ndarray) -> np.ndarray:  # both pressing: (f_first, f3)
+            out = constrained_contact_forces(params, tau_a, t1, t2, theta3, k, both, (Stop.PARALLELOGRAM,))
+            return np.asarray(out.forces_n[..., [first - 1, 2]])
+
+        def turning(tau_a: np.ndarray) -> np.ndarray:  # the distal off the object, θ3 held where the loop puts it
+            stops = (Stop.PARALLELOGRAM, Stop.THETA3_HELD)
+            return np.asarray(
+                constrained_contact_forces(params, tau_a, t1, t2, theta3, k, alone, stops).forces_n[..., first - 1]
+            )
+
+        self.offset_n, self.slope_n_per_a = affine(lambda tau: wrapped(tau).sum(axis=-1))
+        self._distal = affine(lambda tau: wrapped(tau)[..., 1])
+        self._turning = affine(turning)
+
+    def distal_angle_rad(self, theta_a_rad: float) -> float:
+        """θ3 [rad] where the loop puts it at crank angle ``theta_a_rad``, θ1 and θ2 locked."""
+        return float(np.interp(theta_a_rad, self.theta_a, self.theta3_rad))
 
     def force_n(self, theta_a_rad: float, current_a: float) -> float:
-        """The proximal force [N] (never below 0)."""
-        a = float(np.interp(theta_a_rad, self.theta_a, self.offset_n))
-        b = float(np.interp(theta_a_rad, self.theta_a, self.slope_n_per_a))
+        """A finger's summed normal force [N] (never below 0): the first phalanx's and the
+        distal's where the distal presses (its force from the wrap's statics is positive),
+        the first phalanx's alone where it does not.
+        """
+        d0 = float(np.interp(theta_a_rad, self.theta_a, self._distal[0]))
+        d1 = float(np.interp(theta_a_rad, self.theta_a, self._distal[1]))
+        offset, slope = (self.offset_n, self.slope_n_per_a) if d0 + d1 * current_a > 0.0 else self._turning
+        a = float(np.interp(theta_a_rad, self.theta_a, offset))
+        b = float(np.interp(theta_a_rad, self.theta_a, slope))
         return max(0.0, a + b * current_a)
 
 
@@ -338,6 +403,45 @@ def proximal_arm(params: GLRobotParams, theta1_rad: float, radius_m: float) -> f
     start, d, n = faces.start[0], faces.direction[0], faces.normal[0]
     # centre = start + t·d + r·n on the centreline: u = −(palm half width) in the finger frame
     return float((-params.palm_half_width_m - start[0] - radius_m * n[0]) / d[0])
+
+
+def disc_arms(params: GLRobotParams, theta: tuple[float, float, float], radius_m: float) -> tuple[float, float]:
+    """(k2, k3) [m]: where a disc of ``radius_m`` that touches both the intermediate and
+    the distal pad faces' lines at ``theta`` touches each — the distal's clipped to the
+    phalanx ([a tenth of L3, L3]; where the two lines are near parallel the disc lies
+    far out and k3 is L3).
+    """
+    faces = pad_faces(params, *theta)
+    s2, d2, n2 = (np.asarray(v[1], dtype=float) for v in (faces.start, faces.direction, faces.normal))
+    s3, d3, n3 = (np.asarray(v[2], dtype=float) for v in (faces.start, faces.direction, faces.normal))
+    a = np.array([n2, n3])
+    if abs(float(np.linalg.det(a))) < 1e-9:
+        return float(params.l2_m), float(params.l3_m)
+    centre = np.linalg.solve(a, [radius_m + float(s2 @ n2), radius_m + float(s3 @ n3)])  # (c − s)·n = r on both
+    k2 = float((centre - s2) @ d2)
+    k3 = float((centre - s3) @ d3)
+    return k2, min(max(k3, MIN_ARM_FRACTION * params.l3_m), params.l3_m)
+
+
+def wrap_arms(
+    params: GLRobotParams, case: int, theta1_rad: float, radius_m: float, theta3_rad: float
+) -> tuple[float, float]:
+    """(k of the first phalanx, k3) [m] of a cylinder of ``radius_m`` that switched the grasp
+    at θ1 (θ2 on the rocker plate's stop) with the distal at ``theta3_rad``: in case 2 the
+    disc that touches both the intermediate and the distal pad lines (:func:`disc_arms`);
+    in case 3 the disc on the centreline that touches the proximal pad line
+    (:func:`proximal_arm`), the distal's arm where the disc's centre projects onto its pad
+    line (clipped as there).
+    """
+    theta2 = params.alpha_parallel_rad - theta1_rad
+    if case == 2:
+        return disc_arms(params, (theta1_rad, theta2, theta3_rad), radius_m)
+    k1 = proximal_arm(params, theta1_rad, radius_m)
+    parallel = pad_faces(params, theta1_rad, theta2, 0.0)
+    centre = parallel.start[0] + k1 * parallel.direction[0] + radius_m * parallel.normal[0]
+    faces = pad_faces(params, theta1_rad, theta2, theta3_rad)
+    k3 = float(np.dot(centre - faces.start[2], faces.direction[2]))
+    return k1, min(max(k3, MIN_ARM_FRACTION * params.l3_m), params.l3_m)
 
 
 class _CrankFromEncoder:
@@ -385,15 +489,16 @@ class MSLSTMEstimator:
         self._crank = _CrankFromEncoder(params, self.path)
         self.features = FeatureStream()
         self.statistics = CurrentStatistics()
-        self.detector = SwitchDetector(
-            self.model.lstm.streamer(), self.path, self.model.compensation, params, object_gap_m=setup.gap_m
-        )
+        self.detector = SwitchDetector(self.model.lstm.streamer(), self.path, self.model.compensation, params)
         self._inputs = len(self.model.lstm.inputs)  # a prefix of FEATURES
         self.contact_theta1_rad: float | None = None
         self.contact_t: float | None = None
         """The (delayed) time of the MS surge, the first contact."""
         self._line: ForceLine | None = None
         self._enveloping: EnvelopingForce | None = None
+        self._turned_in = False
+        """Whether the wrap the switch began is believed: at once in case 3; in case 2 once
+        the distal has turned in by :data:`TURN_IN_RAD`."""
 
     def update(self, reading: DriverReading) -> Estimate:
         """One tick (see the module's docs)."""
@@ -411,7 +516,9 @@ class MSLSTMEstimator:
                     self._enveloping = EnvelopingForce(switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor)
                 except ParameterError:  # the geometry rules the switch out: stay parallel
                     self.detector.rejected, self.detector.switch = switch, None
-        if self._enveloping is not None:
+        if self._enveloping is not None and not self._turned_in:
+            self._turned_in = self._enveloping.case == 3 or self._enveloping.distal_angle_rad(ta) >= TURN_IN_RAD
+        if self._enveloping is not None and self._turned_in:
             assert switch is not None
             force = self._enveloping.force_n(ta, f.current_a)
             return Estimate(reading.t, force, mode="enveloping", theta1_rad=switch.theta1_rad)

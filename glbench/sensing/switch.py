@@ -30,16 +30,10 @@ from glbench.mechanism.workspace import parallel_gap
 from glbench.sensing.lstm import LSTMStreamer
 from glbench.sensing.ms import ParallelPath
 
-__all__ = ["PINCH_MARGIN_M", "Compensation", "SwitchDetector", "SwitchReading"]
+__all__ = ["Compensation", "SwitchDetector", "SwitchReading"]
 
 SPEED_DEGREE = 2
 SIZE_DEGREE = 4
-PINCH_MARGIN_M = 0.004
-"""A switch confirmed where the distal pads stood within 4 mm of the set-up's gap (the
-encoder's pad gap at the switch, :attr:`SwitchReading.size_m`) is the pinch the set-up
-announced, not a switch, and is rejected: when a phalanx other than the distal meets an
-object first, the distal pads stand wider than it — over the graded cylinders by 7.7 mm
-(the 60° one) to 18.7 mm (30°), so 4 mm is about half the least of them."""
 
 
 @dataclass(frozen=True)
@@ -198,8 +192,6 @@ class SwitchDetector:
         path: θ1 from the encoder on the parallel path.
         compensation: the deviation surface (default none).
         params: GL-Robot's parameters.
-        object_gap_m: the set-up's gap (the object's width), if it states one: a switch
-            where the distal pads stood at it is rejected (:data:`PINCH_MARGIN_M`).
     """
 
     WARMUP_S = 0.05
@@ -227,10 +219,8 @@ class SwitchDetector:
         path: ParallelPath,
         compensation: Compensation | None = None,
         params: GLRobotParams = DEFAULT_PARAMS,
-        object_gap_m: float | None = None,
     ) -> None:
         self.streamer = streamer
-        self.object_gap_m = object_gap_m
         self.streamer.reset()
         self.path = path
         self.compensation = compensation or Compensation.none()
@@ -277,10 +267,9 @@ class SwitchDetector:
             lo, hi = parallel_theta1_range(self.params)
             theta1 = min(max(raw - self.compensation.deviation_rad(speed, size), lo), hi)
             reading = SwitchReading(t_run, raw, speed, size, theta1, approach)
-            announced_pinch = self.object_gap_m is not None and size < self.object_gap_m + PINCH_MARGIN_M
-            if self.compensation.covers(approach, size) and not announced_pinch:
+            if self.compensation.covers(approach, size):
                 self.switch = reading
-            else:  # outside what it learned (a compliant object, 300 rpm) or the pinch: no switch believed
+            else:  # outside what it learned (a compliant object, 300 rpm): no switch believed
                 self.rejected = reading
         return self.label
 

@@ -161,8 +161,7 @@ def detect(
     as at run time).
     """
     start = seq.facts["start_theta1_rad"]
-    gap = seq.facts["gap_m"]
-    detector = SwitchDetector(model.streamer(), ParallelPath(params, start), compensation, params, object_gap_m=gap)
+    detector = SwitchDetector(model.streamer(), ParallelPath(params, start), compensation, params)
     statistics, contact_t = CurrentStatistics(), None  # the MS surge, as the estimator sees it
     for k in range(len(seq.y)):
         t = float(seq.t[k])

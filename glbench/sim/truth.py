@@ -81,6 +81,15 @@ class TruthSample:
             return "none"
         return "enveloping" if any(touch.get(p, False) for p in PHALANX_NAMES[:2]) else "parallel"
 
+    def switch_contact_n(self) -> float:
+        """The largest normal force [N] a proximal or intermediate phalanx of either
+        finger puts on the object: the contact that switches a grasp to enveloping
+        (0 for a baseline, which has no such phalanges).
+        """
+        return max(
+            (c.normal_n for f in self.contacts.values() for p, c in f.items() if p in PHALANX_NAMES[:2]), default=0.0
+        )
+
     def total_normal_n(self, finger: str | None = None) -> float:
         """Sum of the normal forces of one finger, or of both [N]."""
         fingers = FINGERS if finger is None else (finger,)

@@ -195,7 +195,7 @@ def gl_cylinder_bench(
 ) -> PullBench:
     """GL-Robot closing on a graded cylinder of the object set (its
     radius, length, mass and friction; a primitive cylinder), axis along the joint axes
-    at the family's height (:data:`glbench.objects.family.CENTER_HEIGHT_M`): an
+    at its placement's height (``spec.mode_switch.center_height_m``): an
     enveloping grasp.
 
     The keywords perturb the set-up (the sensing dataset's domain randomisation): the
@@ -207,7 +207,6 @@ def gl_cylinder_bench(
     from glbench.errors import ParameterError
     from glbench.mechanism import DEFAULT_PARAMS as P
     from glbench.objects import object_set
-    from glbench.objects.family import CENTER_HEIGHT_M
     from glbench.sim.agreement import SIDEWAYS, robot_class
     from glbench.sim.instruments import CylinderDynamometer
     from glbench.sim.rig import GripperRig
@@ -223,7 +222,9 @@ def gl_cylinder_bench(
     robot = robot_class(fidelity)(world, P, T_flange_to_world=SIDEWAYS, theta=(t0, P.alpha_parallel_rad - t0, 0.0))
     pos, orn = SIDEWAYS
     rot = rotation_matrix(orn)
-    centre = np.array(pos) + rot @ np.array([0.0, 0.0, BODY.palm_height_m + CENTER_HEIGHT_M + radial_offset_m])
+    centre = np.array(pos) + rot @ np.array(
+        [0.0, 0.0, BODY.palm_height_m + spec.mode_switch.center_height_m + radial_offset_m]
+    )
     # a primitive's axis is its local z: turned onto the hand's y (the joint axes)
     axis_orn = quaternion_product(orn, euler_quaternion((0.5 * math.pi, 0.0, 0.0)))
     obj = world.add_cylinder(
@@ -303,8 +304,11 @@ class PullResult:
     """One pull-out.
 
     Attributes:
-        normal_force_n: the grip's normal force just before the pull (ground truth) [N].
-        estimated_force_n: the estimator's force then [N].
+        normal_force_n: the grip's normal force just before the pull (ground truth), the
+            mean over the release's last :data:`HELD_WINDOW_S` [N]: the solver's contact
+            force on a held block swings by tens of newtons from step to step (a 6 ms
+            cycle between 41 and 135 N at ``linkage``), so one step is no reading.
+        estimated_force_n: the estimator's force over the same window [N].
         mode: the grasp mode then (ground truth).
         payload_n: the dynamometer's largest reading before the slip [N] (the cap if it
             did not slip).
@@ -359,13 +363,16 @@ def run_pull(
     n_release = loop.steps(RELEASE_S)
     n_check = loop.steps(HELD_WINDOW_S)
     before = np.zeros(3)
+    normal = estimate = 0.0  # their means over the release's last HELD_WINDOW_S
     for i in range(n_release):
         if i == n_release - n_check:
             before = world.base_pose(bench.obj)[0]
         loop.tick()
-    normal, mode = bench.normal_force_n(), bench.mode()
+        if i >= n_release - n_check:
+            normal += bench.normal_force_n() / n_check
+            estimate += (loop.estimate.force_n if loop.estimate is not None else 0.0) / n_check
+    mode = bench.mode()
     after = world.base_pose(bench.obj)[0]
-    estimate = loop.estimate.force_n if loop.estimate is not None else 0.0
     if float(np.linalg.norm(after - before)) > HELD_SPEED_M_S * HELD_WINDOW_S or normal <= 0.0:
         return PullResult(normal, estimate, mode, 0.0, True, touched)
     pos, orn = bench.T_hand_to_world
@@ -379,5 +386,4 @@ def run_pull(
             break
     slipped = gauge.slip_force_n is not None and gauge.slip_force_n < cap_n
     payload = gauge.slip_force_n if slipped and gauge.slip_force_n is not None else min(gauge.max_reading_n, cap_n)
-    assert loop.estimate is not None
-    return PullResult(normal, loop.estimate.force_n, mode, payload, slipped, True)
+    return PullResult(normal, estimate, mode, payload, slipped, True)

@@ -14,12 +14,13 @@ __all__ = ["ModeSwitch"]
 class ModeSwitch:
     """The critical θ1 at the parallel-to-enveloping switch (Table II, Fig. 9): GL-Robot
     closes at ``speed_rpm`` on a graded cylinder held by its fixture, from 3° of θ1
-    before the angle the model gives for it; the switch is the first proximal contact
-    (ground truth, > ``CONTACT_N``), and θ1 there is the true critical angle. Figures: the
-    model's angle, the simulated one and their difference (the model against the
-    physics), and — for an estimator that reports the grasp mode — its predicted angle
-    (θ1 when it first says ``enveloping``) and its error. GL-Robot only, on its reference
-    entry and on every entry whose estimator reports a mode switch.
+    before the angle the model gives for it; the switch is the first proximal or
+    intermediate contact (ground truth, > ``CONTACT_N``), and θ1 there is the true
+    critical angle. Figures: the model's angle, the simulated one and their difference
+    (the model against the physics), and — for an estimator that reports the grasp
+    mode — its predicted angle (θ1 when it first says ``enveloping``) and its error.
+    GL-Robot only, on its reference entry and on every entry whose estimator reports a
+    mode switch.
 
     Parameters: :attr:`PARAMS` (``glbench describe mode-switch``).
     """
@@ -28,7 +29,7 @@ class ModeSwitch:
     line_figures = ("true_switch_theta1_deg", "prediction_error_deg")
     """The figures a finished trial's terminal line shows."""
     CONTACT_N = 0.5
-    """A proximal contact counts from 0.5 N (above the solver's contact noise at first touch)."""
+    """A proximal or intermediate contact counts from 0.5 N (above the solver's contact noise at first touch)."""
 
     PARAMS: tuple[Param, ...] = (
         Param("family", "choice", "", "the graded cylinders: 30°–60° in 2° steps, or the odd angles held out",
@@ -36,7 +37,9 @@ class ModeSwitch:
         Param("theta1_deg", "numbers", "deg", "the cylinders by switch angle (default: all of the family)",
               30.0, 60.0, OPTIONAL),
         Param("speed_rpm", "numbers", "rpm", "the closing speeds", 10.0, 600.0, [60.0]),
-        Param("set_force_n", "number", "N", "the controller's set force once the switch is past", 5.0, 300.0, 100.0),
+        # 200 N: below about 130 N the intermediate holds a case-2 cylinder alone, the
+        # distal stays on its stop, and ms-lstm waits for it to turn in (TURN_IN_RAD)
+        Param("set_force_n", "number", "N", "the controller's set force once the switch is past", 5.0, 300.0, 200.0),
         Param("run_s", "number", "s", "how long each closing runs", 0.5, 10.0, 3.0),
     )  # fmt: skip
     """The parameters, declared once."""
@@ -105,7 +108,7 @@ class ModeSwitch:
                     predicted_deg = math.degrees(estimate.theta1_rad)
                 if true_deg is None:
                     truth = rig.truth()  # type: ignore[attr-defined]
-                    if max(truth.contacts[f]["proximal"].normal_n for f in ("r", "l")) > self.CONTACT_N:
+                    if truth.switch_contact_n() > self.CONTACT_N:
                         true_deg = math.degrees(truth.theta_rad["r"][0])
 
             loop.observers.append(observe)

@@ -85,7 +85,7 @@ def pull_trial(
 PULL_PARAMS: tuple[Param, ...] = (
     Param("speed_rpm", "number", "rpm", "GL-Robot's closing speed (a parallel grasp)", 10.0, 600.0, 60.0),
     Param(
-        "enveloping_speed_rpm", "number", "rpm", "GL-Robot's closing speed onto a graded cylinder", 10.0, 1500.0, 300.0
+        "enveloping_speed_rpm", "number", "rpm", "GL-Robot's closing speed onto a graded cylinder", 10.0, 1500.0, 60.0
     ),
     Param("baseline_speed_m_s", "number", "m/s", "a baseline's closing speed (the gap's rate)", 0.005, 0.15, 0.02),
     Param("grasp_s", "number", "s", "how long the grasp closes and settles before the fixture lets go", 0.5, 10.0, 3.0),

@@ -49,7 +49,7 @@ class Squeeze:
         Param("baseline_gap_m", "numbers", "m", "a baseline's sensor block widths", 0.01, 0.08, [0.04, 0.07]),
         Param("baseline_speed_m_s", "number", "m/s", "a baseline's closing speed (the gap's rate)", 0.005, 0.15, 0.02),
         Param("enveloping_speed_rpm", "number", "rpm", "GL-Robot's closing speed onto a graded cylinder",
-              10.0, 1500.0, 300.0),
+              10.0, 1500.0, 60.0),
         Param("settle_s", "number", "s", "how long each squeeze runs", 0.5, 10.0, 3.0),
         Param("average_s", "number", "s", "the last stretch averaged (shorter than settle_s)", 0.05, 2.0, 0.5),
     )  # fmt: skip
