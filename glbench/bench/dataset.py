@@ -8,9 +8,9 @@ Stored per tick: what the driver reports (time, current, encoder, encoder speed 
 only inputs the estimator will see) and the label the paper gives each step: parallel (0)
 until the true θ1 reaches the object's critical angle, enveloping (1) from then on. The
 critical angle is where the simulated grasp switches — θ1 at the first proximal or
-intermediate contact above :data:`CONTACT_N` (ground truth: it lives here, in ``bench``; ``sensing``
-reads only the arrays). Stored per sequence: the object, speed, seed, the θ1 the
-encoder was homed at, and the true critical θ1.
+intermediate contact above :data:`CONTACT_N` (ground truth: it lives here, in
+``bench``; ``sensing`` reads only the arrays). Stored per sequence: the object, speed,
+seed, the θ1 the encoder was homed at, and the true critical θ1.
 
 Domain randomisation, drawn per sequence from its seed's ``domain`` stream
 (:mod:`glbench.seeds`; the driver's noise draws from its ``driver-noise`` stream):

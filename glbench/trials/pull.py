@@ -306,8 +306,8 @@ class PullResult:
     Attributes:
         normal_force_n: the grip's normal force just before the pull (ground truth), the
             mean over the release's last :data:`HELD_WINDOW_S` [N]: the solver's contact
-            force on a held block swings by tens of newtons from step to step (a 6 ms
-            cycle between 41 and 135 N at ``linkage``), so one step is no reading.
+            force on a held block swings from step to step (the CHANGELOG gives how far),
+            so one step is no reading.
         estimated_force_n: the estimator's force over the same window [N].
         mode: the grasp mode then (ground truth).
         payload_n: the dynamometer's largest reading before the slip [N] (the cap if it
