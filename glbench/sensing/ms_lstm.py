@@ -45,12 +45,14 @@ of the paper's multi-point set-up, Fig. 10-D, reads it):
     plate's stop (θ̇2 = −θ̇1) and θ3 held where the loop puts it — not the paper's
     row-and-column deletion, which ignores the stop and leaves θ1 turning alone. The
     proximal contact arm k1 is where a cylinder of the set-up's width, on the
-    centreline, touches the proximal phalanx at the switch angle. A contact on the
-    intermediate or distal phalanx after it is not modelled.
+    centreline, touches the proximal phalanx at the switch angle; where the statics
+    presses the distal too, it presses where that cylinder's centre projects onto its
+    pad line (:func:`wrap_arms`), as in case 2.
 
 The force is affine in the current at each crank angle; at the switch the estimator
-tabulates the two coefficients over the crank's remaining travel, so that a tick costs
-two interpolations (four in case 2, where the distal's own force picks the branch).
+tabulates the coefficients over the crank's remaining travel (the distal's force, which
+picks the branch, and the summed force of each branch), so that a tick costs four
+interpolations.
 
 The model file (:func:`load_model`) holds the LSTM's state dict, the compensation,
 metadata and the SHA-256 of them all; it is read with ``torch.load(weights_only=True)``,
