@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import secrets
 import shutil
 import socket
 import subprocess
@@ -36,14 +37,18 @@ def _free_port() -> int:
 
 
 @pytest.fixture
-def ray_head():
+def ray_head(monkeypatch):
     """A Ray head on 127.0.0.1 with two CPUs, started as a cluster's head is (`ray start`);
     its session folder short (Ray's sockets live there, and a socket's path is at most
-    107 bytes), its object store small (a container's /dev/shm may be).
+    107 bytes), its object store small (a container's /dev/shm may be). Ray 2.61 and
+    later refuse to start a cluster without an authentication token: the head and this
+    process (the client that joins it) share one in ``RAY_AUTH_TOKEN``, as the README's
+    cluster shares one (older Rays ignore it).
     """
     ray_cli = Path(sys.executable).with_name("ray")
     if not ray_cli.is_file():
         ray_cli = Path(shutil.which("ray") or "ray")
+    monkeypatch.setenv("RAY_AUTH_TOKEN", secrets.token_hex(16))
     env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
     port = _free_port()
     temp = tempfile.mkdtemp(prefix="ray", dir="/tmp")

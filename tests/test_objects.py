@@ -17,11 +17,11 @@ from glbench.errors import GLBenchError
 from glbench.mechanism import DEFAULT_PARAMS
 from glbench.mechanism.closing import Circle, first_contact
 from glbench.objects import ObjectSpecError, object_set
-from glbench.objects.build import HULL_MARGIN_M, build, shrunk_hull
+from glbench.objects.build import HULL_MARGIN_M, MIN_CORE_M, build, margin_room_m, render_object, shrunk_hull
 from glbench.objects.family import FAMILY_DEG, HELD_OUT_DEG
 from glbench.objects.grasp import closing_interval
 from glbench.objects.registry import ObjectSet, stale_objects
-from glbench.objects.spec import GraspSpec, load_spec, parse_spec
+from glbench.objects.spec import URDF_COLLISION_MARGIN_M, GraspSpec, load_spec, parse_spec
 from glbench.sim.objects import load_object
 from glbench.sim.settings import settings_for
 from glbench.sim.world import World
@@ -361,10 +361,12 @@ def _collision_extent_m(world: World, body: int, centre: np.ndarray, axis: int, 
     return float(sum(reach))
 
 
-@pytest.mark.parametrize("name", ["cube_125", "cylinder_switch_40deg", "tennis_ball", "rubiks_cube", "foam_brick"])
+@pytest.mark.parametrize(
+    "name", ["cube_125", "cylinder_switch_40deg", "tennis_ball", "rubiks_cube", "foam_brick", "coin", "paper_sheet"]
+)
 def test_collision_shapes_are_the_spec_size_within_0_2_mm(name):
     # PyBullet sweeps a URDF mesh hull by a 1 mm margin: unshrunk, the cube collided as
-    # 127 mm
+    # 127 mm; the coin, too thin to be shrunk by it, as 3.85 mm thick
     spec = OBJECTS.spec(name)
     world = World(settings_for("transmission"), table=False)
     try:
@@ -377,10 +379,18 @@ def test_collision_shapes_are_the_spec_size_within_0_2_mm(name):
         world.close()
 
 
-def test_a_thick_hull_is_shrunk_by_the_margin_and_a_thin_one_kept():
+def test_a_thick_hull_is_shrunk_by_the_margin_and_a_thin_one_refused():
     box = trimesh.creation.box((0.010, 0.020, 0.030))
     shrunk = shrunk_hull(box)
     assert shrunk is not None
     np.testing.assert_allclose(shrunk.extents, np.array([0.010, 0.020, 0.030]) - 2 * HULL_MARGIN_M, atol=1e-9)
-    thin = trimesh.creation.box((0.020, 0.020, 0.0021))
-    assert shrunk_hull(thin) is thin
+    thin = trimesh.creation.box((0.020, 0.020, 0.0020))
+    assert shrunk_hull(thin) is None  # 2 mm: too thin for 1 mm a side and a core
+    assert margin_room_m(thin) == pytest.approx(0.5 * (0.0020 - MIN_CORE_M))
+    assert shrunk_hull(thin, 0.0005).extents == pytest.approx([0.019, 0.019, 0.0010])
+
+
+def test_a_piece_too_thin_for_its_margin_is_refused_naming_the_field():
+    spec = OBJECTS.spec("coin")
+    with pytest.raises(ObjectSpecError, match=r"collision_margin_m.*at most 0\.00091 m"):
+        render_object(build(dataclasses.replace(spec, collision_margin_m=URDF_COLLISION_MARGIN_M), OBJECTS.objects_dir))

@@ -369,7 +369,9 @@ def _run(
     except KeyboardInterrupt:
         if bar is not None:
             bar.stream.write("\n")  # end the progress line
-        raise RunInterrupted(len(finished), len(trials), log_path) from None
+        # what the log holds, read back: the interrupt may fall between a line's write
+        # and its count here, and the log is what the same command resumes from
+        raise RunInterrupted(len(_checked_log(log_path, trials)), len(trials), log_path) from None
     records = [finished[t.trial_id] for t in sorted(trials, key=lambda t: t.trial_id)]
     report = build_report(run_info, records, wall_s=time.perf_counter() - start, workers=n_workers)
     path = out / "report.json"

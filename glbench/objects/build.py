@@ -1,7 +1,7 @@
 """From an object spec to the files in its folder: a watertight visual mesh (the
 union of its pieces), a collision mesh (the convex pieces, one ``o`` group each, which
-PyBullet loads as a compound of convex hulls, each shrunk by the margin PyBullet sweeps
-it with, :data:`HULL_MARGIN_M`, so that it collides at the spec's faces), and a URDF
+PyBullet loads as a compound of convex hulls, each shrunk by the margin Bullet sweeps it
+with, the object's ``collision_margin_m``, so that it collides at the spec's faces), and a URDF
 with the mass, the centre of mass and the inertia tensor computed from the mesh at the
 density that gives the spec's mass. Compliant objects get two links (the halves on
 either side of x = 0) on a prismatic joint along x.
@@ -23,12 +23,13 @@ from scipy.spatial import HalfspaceIntersection
 
 from glbench.description.meshes import MassProperties, mass_properties
 from glbench.io import write_atomic
-from glbench.objects.spec import ObjectSpec, ObjectSpecError
+from glbench.objects.spec import URDF_COLLISION_MARGIN_M, ObjectSpec, ObjectSpecError
 from glbench.objects.shapes import pieces
 
 __all__ = [
     "COLLISION_NAME",
     "HULL_MARGIN_M",
+    "MIN_CORE_M",
     "VISUAL_NAME",
     "BuiltObject",
     "build",
@@ -42,21 +43,18 @@ VISUAL_NAME = "visual.obj"
 COLLISION_NAME = "collision.obj"
 SIZE_TOLERANCE = 0.01
 """The built bounding box must match the spec's ``size_m`` to 1 % (the issue's bound)."""
-HULL_MARGIN_M = 0.001
-"""PyBullet's URDF importer gives every convex hull of a mesh collision this collision
-margin (``gUrdfDefaultCollisionMargin``, a constant of its URDF importer; changeDynamics's
-``collisionMargin`` reaches only the link's compound shape, not the hulls in it), and
-Bullet's contact surface of a hull is the hull swept by its margin: a 125 mm cube would
-collide as 127 mm. Each hull is therefore written shrunk by it (every face plane moved in
-by the margin): the swept surface is then the spec's on every face, its edges rounded
-with the margin's radius."""
-MIN_CORE_M = 2.0e-4
-"""A hull is shrunk only if this much of it is left across every face: a piece thinner
-than 2·:data:`HULL_MARGIN_M` plus this keeps its faces and collides a margin too large on
-every side — the 1.85 mm coin as 3.85 mm thick, the 0.1 mm paper sheet as 2.1 mm, the
-crisp's and the thin glass's walls 2 mm thicker. Bullet's hulls cannot be given a smaller
-margin from a URDF, and the coin at its own thickness is not pinched but pressed into
-the table (CHANGELOG, issue 16)."""
+HULL_MARGIN_M = URDF_COLLISION_MARGIN_M
+"""The margin a hull is shrunk by unless its object sets another
+(:data:`glbench.objects.spec.URDF_COLLISION_MARGIN_M`: PyBullet's URDF importer sweeps
+every hull by it, and ``changeDynamics``'s ``collisionMargin`` sets another on the loaded
+object's hulls). Every face plane moved in by the margin, the swept surface is the spec's
+on every face, its edges rounded with the margin's radius."""
+MIN_CORE_M = 2.0e-5
+"""A hull shrunk by its object's margin keeps at least this much across every face: a
+piece thinner than 2 × the margin plus this (the 1.85 mm coin, the 0.1 mm paper sheet, the
+crisp's and the thin glass's 1.2 mm walls at PyBullet's 1 mm) is refused until its spec
+sets a smaller ``collision_margin_m``; written unshrunk it would collide a margin too large
+on every side (the coin 3.85 mm thick)."""
 
 
 def urdf_name(spec: ObjectSpec) -> str:
@@ -182,8 +180,23 @@ def _inertial(m: MassProperties) -> str:
     )
 
 
+def collision_origin_m(spec: ObjectSpec, body: Half) -> Array:
+    """Where a body's collision mesh has its origin, in the link frame: the link's own
+    origin, or its inertial frame's (the centre of mass, as the URDF writes it) for an
+    object Bullet sweeps by another margin than PyBullet's. PyBullet nests a mesh's hulls
+    one compound deeper when the collision frame is not the inertial frame, and
+    ``changeDynamics``'s ``collisionMargin`` reaches one level only: the hulls kept the
+    importer's 1 mm (measured: the coin collided 26 mm across with its hulls shrunk for
+    0.5 mm)."""
+    if spec.collision_margin_m == URDF_COLLISION_MARGIN_M:
+        return np.zeros(3)
+    return np.array([float(_num(x)) for x in body.mass.com_m])
+
+
 def _link(spec: ObjectSpec, body: Half) -> str:
     suffix = f"_{body.suffix}" if body.suffix else ""
+    o = collision_origin_m(spec, body)
+    origin = f'      <origin xyz="{_num(o[0])} {_num(o[1])} {_num(o[2])}" rpy="0 0 0"/>\n' if o.any() else ""
     r, g, b, a = spec.color_rgba
     return (
         f'  <link name="{spec.name}{suffix}">\n'
@@ -199,6 +212,7 @@ def _link(spec: ObjectSpec, body: Half) -> str:
         f'      <material name="{spec.name}{suffix}"><color rgba="{r:g} {g:g} {b:g} {a:g}"/></material>\n'
         "    </visual>\n"
         "    <collision>\n"
+        f"{origin}"
         f'      <geometry><mesh filename="collision{suffix}.obj"/></geometry>\n'
         "    </collision>\n"
         "  </link>\n"
@@ -208,22 +222,32 @@ def _link(spec: ObjectSpec, body: Half) -> str:
 # --- collision geometry ------------------------------------------------------------
 
 
-def shrunk_hull(piece: trimesh.Trimesh, margin_m: float = HULL_MARGIN_M) -> trimesh.Trimesh:
-    """The convex ``piece`` with every face plane moved in by ``margin_m``; a piece that
-    would keep less than :data:`MIN_CORE_M` across some face is returned as it is."""
+def margin_room_m(piece: trimesh.Trimesh, planes: Array | None = None) -> float:
+    """The largest margin the convex ``piece`` (its face ``planes``, if known) can be
+    shrunk by and keep :data:`MIN_CORE_M` across every face (its centroid at least half
+    that inside)."""
+    planes = _face_planes(piece) if planes is None else planes
+    widths = planes[:, 3] - (np.asarray(piece.vertices, dtype=float) @ planes[:, :3].T).min(axis=0)
+    clearance = planes[:, 3] - planes[:, :3] @ np.asarray(piece.centroid, dtype=float)
+    return float(min(0.5 * (widths.min() - MIN_CORE_M), clearance.min() - 0.5 * MIN_CORE_M))
+
+
+def _face_planes(piece: trimesh.Trimesh) -> Array:
+    """The piece's distinct face planes as rows [n, d] (n·x ≤ d inside)."""
     normals = np.asarray(piece.face_normals, dtype=float)
     offsets = np.einsum("ij,ij->i", normals, piece.triangles[:, 0, :])
-    planes = np.unique(np.round(np.column_stack([normals, offsets]), 9), axis=0)
-    vertices = np.asarray(piece.vertices, dtype=float)
-    # the piece's width along each face normal, and the centroid's distance to each face
-    widths = planes[:, 3] - (vertices @ planes[:, :3].T).min(axis=0)
-    centre = np.asarray(piece.centroid, dtype=float)
-    clearance = planes[:, 3] - planes[:, :3] @ centre
-    if widths.min() < 2.0 * margin_m + MIN_CORE_M or clearance.min() < margin_m + 0.5 * MIN_CORE_M:
-        return piece
+    return np.unique(np.round(np.column_stack([normals, offsets]), 9), axis=0)
+
+
+def shrunk_hull(piece: trimesh.Trimesh, margin_m: float = HULL_MARGIN_M) -> trimesh.Trimesh | None:
+    """The convex ``piece`` with every face plane moved in by ``margin_m``, or ``None``
+    where it is too thin for that margin (:func:`margin_room_m`)."""
+    planes = _face_planes(piece)
+    if margin_room_m(piece, planes) < margin_m:
+        return None
     # n·x ≤ d − margin, as scipy's halfspaces [n, −(d − margin)] (A·x + b ≤ 0)
     halfspaces = np.column_stack([planes[:, :3], -(planes[:, 3] - margin_m)])
-    corners = HalfspaceIntersection(halfspaces, centre).intersections
+    corners = HalfspaceIntersection(halfspaces, np.asarray(piece.centroid, dtype=float)).intersections
     return trimesh.convex.convex_hull(np.round(corners, 9))
 
 
@@ -257,7 +281,18 @@ def render_object(built: BuiltObject) -> dict[str, bytes]:
     for b in built.bodies:
         suffix = f"_{b.suffix}" if b.suffix else ""
         files[f"visual{suffix}.obj"] = obj_text([b.visual], ["visual"]).encode()
-        hulls = [shrunk_hull(p) for p in b.pieces]
+        hulls = []
+        for piece in b.pieces:
+            hull = shrunk_hull(piece, built.spec.collision_margin_m)
+            if hull is None:
+                room = margin_room_m(piece)
+                raise ObjectSpecError(
+                    built.spec.name,
+                    "collision_margin_m",
+                    f"a piece is too thin to be shrunk by {built.spec.collision_margin_m:g} m "
+                    + (f"(at most {room:.2g} m)" if room > 0 else "at any margin"),
+                )
+            hulls.append(hull.apply_translation(-collision_origin_m(built.spec, b)))
         files[f"collision{suffix}.obj"] = obj_text(hulls, [f"piece_{i:03d}" for i in range(len(hulls))]).encode()
     return files
 

@@ -25,9 +25,11 @@ from glbench.errors import GLBenchError
 
 __all__ = [
     "CATEGORIES",
+    "MIN_COLLISION_MARGIN_M",
     "PART_KINDS",
     "TAGS",
     "SPEC_NAME",
+    "URDF_COLLISION_MARGIN_M",
     "CompliantSpec",
     "FragileSpec",
     "GraspSpec",
@@ -76,6 +78,18 @@ GRASP_MODES = ("parallel", "enveloping")
 MAX_TILT_DEG = 45.0
 """A grasp's tilt from the vertical approach is at most this [deg]: the approach stays
 from above, the palm clear of the table."""
+
+
+URDF_COLLISION_MARGIN_M = 0.001
+"""The collision margin PyBullet's URDF importer gives every convex hull of a mesh
+collision (``gUrdfDefaultCollisionMargin``). Bullet's contact surface of a hull is the hull
+swept by its margin, so a hull written at the spec's faces collides a margin too large on
+every side (a 125 mm cube as 127 mm); the object build writes each hull shrunk by its
+object's margin (:attr:`ObjectSpec.collision_margin_m`, this by default)."""
+MIN_COLLISION_MARGIN_M = 1.0e-5
+"""The smallest margin a spec may set. Bullet resolves a contact deeper than the margin
+by its penetration solver (EPA), whose normals are noisier than the margin's: a pad
+contact sinks 0.05 mm at 200 N (two points of 2e6 N/m), five times 10 µm."""
 
 
 class ObjectSpecError(GLBenchError, ValueError):
@@ -255,6 +269,9 @@ class ObjectSpec:
         folder: the folder the spec was read from.
         notes: free text (what the shape simplifies).
         tags: what it is beyond its category (:data:`TAGS`).
+        collision_margin_m: the margin Bullet sweeps its collision hulls by [m]
+            (:data:`URDF_COLLISION_MARGIN_M` unless a piece is too thin to be shrunk by
+            it; the object is loaded with it and its hulls are written shrunk by it).
     """
 
     name: str
@@ -275,6 +292,7 @@ class ObjectSpec:
     folder: Path | None = field(default=None, compare=False)
     notes: str = ""
     tags: tuple[str, ...] = ()
+    collision_margin_m: float = URDF_COLLISION_MARGIN_M
 
     def rest_pose(self, name: str) -> RestPose:
         """The resting pose called ``name``."""
@@ -510,6 +528,9 @@ def parse_spec(name: str, data: Mapping[str, Any], folder: Path | None = None) -
         folder=folder,
         notes=str(data.get("notes", "")),
         tags=tuple(tags),
+        collision_margin_m=r.number(
+            "collision_margin_m", lo=MIN_COLLISION_MARGIN_M, hi=URDF_COLLISION_MARGIN_M, default=URDF_COLLISION_MARGIN_M
+        ),
     )
 
 

@@ -18,7 +18,7 @@ import pybullet as pb
 
 from glbench.io import dumps_json
 from glbench.objects.registry import ObjectSet
-from glbench.objects.spec import CompliantSpec, ObjectSpec
+from glbench.objects.spec import URDF_COLLISION_MARGIN_M, CompliantSpec, ObjectSpec
 from glbench.sim.fixtures import slide_body
 from glbench.sim.gl_robot import Pose
 from glbench.sim.settings import SimSettings, settings_for
@@ -152,6 +152,8 @@ def load_object(
             physicsClientId=c,
         )
         pb.changeDynamics(body, link, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
+        if spec.collision_margin_m != URDF_COLLISION_MARGIN_M:  # the hulls were written shrunk by it
+            pb.changeDynamics(body, link, collisionMargin=spec.collision_margin_m, physicsClientId=c)
         if shell is not None:
             # two contacts in series (one per pad) make the plate-to-plate stiffness; each
             # critically damped for the object's mass on it: c = 2·sqrt(k·m)

@@ -121,8 +121,8 @@ FAST_STOP_M = 0.004
 """Where the fast move stops, a side short of the object's width by the model: the
 position loop's overshoot at 1500 rpm (~0.5 mm of gap) plus the model-to-simulation
 gap error (it was ~1 mm a side while the objects' hulls carried PyBullet's hull margin
-unshrunk; thin fragile walls still do, :data:`glbench.objects.build.MIN_CORE_M`) — a 1 mm
-stop touched a 44 mm egg at speed and locked 25 N into the self-locking screw."""
+unshrunk) — a 1 mm stop touched a 44 mm egg at speed and locked 25 N into the
+self-locking screw."""
 FAST_CURRENT_A = 1.0
 """Current limit of the fast move: 4.5× the free-closing current (0.22 A), and at most
 43–90 N a finger by the model for θ1 75°–40° (``current_for_force``) should a contact

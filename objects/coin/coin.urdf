@@ -19,6 +19,7 @@
       <material name="coin"><color rgba="0.8 0.8 0.8 1"/></material>
     </visual>
     <collision>
+      <origin xyz="0.000000 0.000000 0.000925" rpy="0 0 0"/>
       <geometry><mesh filename="collision.obj"/></geometry>
     </collision>
   </link>

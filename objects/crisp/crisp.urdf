@@ -19,6 +19,7 @@
       <material name="crisp"><color rgba="0.95 0.8 0.4 1"/></material>
     </visual>
     <collision>
+      <origin xyz="0.000000 0.000000 0.004600" rpy="0 0 0"/>
       <geometry><mesh filename="collision.obj"/></geometry>
     </collision>
   </link>

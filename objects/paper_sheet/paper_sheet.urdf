@@ -19,6 +19,7 @@
       <material name="paper_sheet"><color rgba="0.97 0.97 0.95 1"/></material>
     </visual>
     <collision>
+      <origin xyz="0.000000 0.000000 0.000050" rpy="0 0 0"/>
       <geometry><mesh filename="collision.obj"/></geometry>
     </collision>
   </link>

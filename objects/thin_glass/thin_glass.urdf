@@ -19,6 +19,7 @@
       <material name="thin_glass"><color rgba="0.8 0.9 1 0.5"/></material>
     </visual>
     <collision>
+      <origin xyz="0.000000 0.000000 0.037258" rpy="0 0 0"/>
       <geometry><mesh filename="collision.obj"/></geometry>
     </collision>
   </link>
