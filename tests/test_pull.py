@@ -8,6 +8,8 @@ import pytest
 from glbench.bench.entries import parse_entry, reference_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import TaskSpecError
+from glbench.driver.types import DriverReading
+from glbench.trials.loop import REST_S, REST_SPEED_RAD_S, DriveAtRest
 from glbench.trials.pull import BLOCK_FRICTION
 
 GL = parse_entry("gl-robot/model/current-limit")
@@ -33,6 +35,42 @@ def test_enveloping_radial_payload_far_exceeds_parallel():
     assert parallel["outcome"] == "success" and parallel["mode"] == "parallel", parallel
     assert enveloping["payload_n"] >= 2.0 * parallel["payload_n"], (enveloping, parallel)
     assert enveloping["payload_n"] > 250.0
+
+
+def test_the_grasp_ends_once_the_drive_has_rested():
+    class Loop:  # what DriveAtRest reads of a control loop: the reading and the tick count
+        def __init__(self):
+            self.reading = DriverReading(0.0, 0.0, 0.0, 0.0)
+
+        def steps(self, duration_s):
+            return round(duration_s / 0.001)
+
+        def at(self, speed_rad_s):
+            self.reading = DriverReading(0.0, 0.0, 0.0, speed_rad_s)
+            return self
+
+    loop = Loop()
+    rest = DriveAtRest(loop)
+    needed = loop.steps(REST_S)
+    assert not any(rest(i) for i in range(2 * needed))  # standing before it ever turned
+    loop.at(6.0)
+    assert not rest(0)  # turning
+    loop.at(0.5 * REST_SPEED_RAD_S)
+    assert [rest(i) for i in range(needed)] == [False] * (needed - 1) + [True]
+    loop.at(-2.0 * REST_SPEED_RAD_S)  # it turned again (back): rest starts over
+    assert not rest(0)
+    loop.at(0.0)
+    assert not any(rest(i) for i in range(needed - 1)) and rest(0)
+    # a pinch at 50 deg: the current-limit close stalls within a second, and the fixture
+    # lets go 0.25 s later rather than after the 10 s the task allows
+    kind = KINDS["pullout"]
+    params = kind.validate(
+        "t",
+        {"grasp": "parallel", "direction": ["axial"], "theta1_deg": [50.0], "set_force_n": [100.0], "grasp_s": 10.0},
+    )
+    (point,) = kind.points(params, GL)
+    r = kind.run(params, point, 1, "transmission", GL)
+    assert r.outcome == "success" and REST_S < r.figures["grasp_time_s"] < 2.0, r
 
 
 def test_a_parallel_pinch_slips_at_a_friction_load():

@@ -21,7 +21,7 @@ from glbench.sim.world import World
 from glbench.trials.film import active_film
 from glbench.trials.trace import active_recorder
 
-__all__ = ["ControlLoop", "Rig"]
+__all__ = ["REST_S", "REST_SPEED_RAD_S", "ControlLoop", "DriveAtRest", "Rig"]
 
 
 class Rig(Protocol):
@@ -39,6 +39,39 @@ class Rig(Protocol):
     def tick(self, command: DriverCommand | None = None) -> DriverReading:
         """Apply ``command``, step the physics one control period, read the driver."""
         ...
+
+
+REST_SPEED_RAD_S = 0.2
+"""The motor is at rest below this shaft speed [rad/s] (2 rpm): a thirtieth of the 60 rpm
+close and a third of force feedback's slowest approach (a tenth of 60 rpm, 0.63 rad/s). A
+stalled or self-locked motor reads 0 (its encoder stands)."""
+REST_S = 0.25
+"""How long the motor must stay at rest for a grasp to count as settled [s]: twelve
+periods of the drive train (20 ms, ``glbench.sim.rig.DRIVE_FORCE_WINDOW_S``), five times
+the longest pause a closing drive made before its stall in the quick suite's pull-outs
+(49 ms, the parallel jaw's; GL-Robot's at most 3 ms; measured from their traces)."""
+
+
+class DriveAtRest:
+    """An ``until`` for :meth:`ControlLoop.run`: true once the motor, having turned, has
+    stood still (encoder speed within :data:`REST_SPEED_RAD_S`) for :data:`REST_S` — the
+    grasp has closed and the drive stalled or holds. It reads the driver only, as an
+    operator watching the motor would.
+    """
+
+    def __init__(self, loop: ControlLoop) -> None:
+        self.loop = loop
+        self.moved = False
+        self.still_ticks = 0
+        self.needed = loop.steps(REST_S)
+
+    def __call__(self, _: int) -> bool:
+        """Whether the drive has come to rest, after the latest tick."""
+        if abs(self.loop.reading.velocity_rad_s) > REST_SPEED_RAD_S:
+            self.moved, self.still_ticks = True, 0
+            return False
+        self.still_ticks += self.moved
+        return self.still_ticks >= self.needed
 
 
 class ControlLoop:

@@ -32,7 +32,7 @@ from glbench.sim.baseline import BaselineGripper
 from glbench.sim.fixtures import Holder
 from glbench.sim.gl_robot import GLRobotBody
 from glbench.sim.world import World, euler_quaternion, quaternion_product, rotation_matrix
-from glbench.trials.loop import ControlLoop
+from glbench.trials.loop import ControlLoop, DriveAtRest
 from glbench.trials.squeeze import SENSOR_MOUNT, START_CLEARANCE_M, SqueezeBench
 
 __all__ = [
@@ -315,6 +315,7 @@ class PullResult:
         slipped: whether the object slipped before the cap.
         touched: whether the grasp ever pressed on the object before the fixture let go
             (ground truth, read every :data:`TOUCH_CHECK_S`).
+        grasp_time_s: how long the grasp closed before the fixture let go [s] (simulated).
     """
 
     normal_force_n: float
@@ -323,6 +324,7 @@ class PullResult:
     payload_n: float
     slipped: bool
     touched: bool
+    grasp_time_s: float
 
 
 def run_pull(
@@ -335,7 +337,8 @@ def run_pull(
     rate_m_s: float,
     cap_n: float,
 ) -> PullResult:
-    """Grasp for ``grasp_s`` [s], then pull along ``direction`` (``radial`` or ``axial``)
+    """Grasp until the drive has come to rest (:class:`DriveAtRest`), for at most
+    ``grasp_s`` [s], then pull along ``direction`` (``radial`` or ``axial``)
     at ``rate_m_s`` until the object slips or the reading reaches ``cap_n``; the
     controller keeps running throughout.
     """
@@ -355,7 +358,7 @@ def run_pull(
             touched = bench.normal_force_n() > 0.0
 
     loop.observers.append(touch)
-    loop.run(grasp_s)
+    grasp_time_s = loop.run(grasp_s, until=DriveAtRest(loop)) * loop.dt_s  # closed once the drive rests
     loop.observers.remove(touch)
     # the fixture lets go; the grasp alone must hold the object (it may reseat) for
     # RELEASE_S, and be at rest, before the pull
@@ -374,7 +377,7 @@ def run_pull(
     mode = bench.mode()
     after = world.base_pose(bench.obj)[0]
     if float(np.linalg.norm(after - before)) > HELD_SPEED_M_S * HELD_WINDOW_S or normal <= 0.0:
-        return PullResult(normal, estimate, mode, 0.0, True, touched)
+        return PullResult(normal, estimate, mode, 0.0, True, touched, grasp_time_s)
     pos, orn = bench.T_hand_to_world
     d_hand = bench.radial_hand if direction == "radial" else bench.axial_hand
     gauge = Dynamometer(world, bench.obj, rotation_matrix(orn) @ np.asarray(d_hand), lambda: pos, rate_m_s=rate_m_s)
@@ -386,4 +389,4 @@ def run_pull(
             break
     slipped = gauge.slip_force_n is not None and gauge.slip_force_n < cap_n
     payload = gauge.slip_force_n if slipped and gauge.slip_force_n is not None else min(gauge.max_reading_n, cap_n)
-    return PullResult(normal, estimate, mode, payload, slipped, True)
+    return PullResult(normal, estimate, mode, payload, slipped, True, grasp_time_s)

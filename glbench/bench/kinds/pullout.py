@@ -71,6 +71,7 @@ def pull_trial(
         "normal_force_n": r.normal_force_n,
         "estimated_force_n": r.estimated_force_n,
         "mode": r.mode,
+        "grasp_time_s": r.grasp_time_s,
     }
     if not r.touched:
         return "no_contact", figures
@@ -88,7 +89,15 @@ PULL_PARAMS: tuple[Param, ...] = (
         "enveloping_speed_rpm", "number", "rpm", "GL-Robot's closing speed onto a graded cylinder", 10.0, 1500.0, 60.0
     ),
     Param("baseline_speed_m_s", "number", "m/s", "a baseline's closing speed (the gap's rate)", 0.005, 0.15, 0.02),
-    Param("grasp_s", "number", "s", "how long the grasp closes and settles before the fixture lets go", 0.5, 10.0, 3.0),
+    Param(
+        "grasp_s",
+        "number",
+        "s",
+        "the longest the grasp closes before the fixture lets go (it lets go earlier once the drive has come to rest)",
+        0.5,
+        10.0,
+        3.0,
+    ),
     Param("rate_m_s", "number", "m/s", "the dynamometer carriage's pull rate", 0.001, 0.05, 0.01),
 )
 """The pull parameters the grasp-then-pull kinds share."""
