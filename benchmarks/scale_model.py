@@ -73,7 +73,9 @@ def _measure(trials: list[Trial], per_group: int) -> dict[str, object]:
     return {"worker_start_s": _worker_start_s(), "group_times_s": dict(times)}
 
 
-def _makespan(durations: list[float], slots: int, start_s: float) -> float:
+def makespan(durations: list[float], slots: int, start_s: float) -> float:
+    """The wall time of ``durations`` handed out in order to whichever of ``slots`` cores is
+    free first, each core starting at ``start_s``."""
     free = [start_s] * slots
     heapq.heapify(free)
     for d in durations:  # already in the runner's order: longest first by its cost estimate
@@ -108,7 +110,7 @@ def main() -> None:
     for n in NODES:
         cells = []
         for c in CORES:
-            wall = _makespan(durations, n * c, start_s)
+            wall = makespan(durations, n * c, start_s)
             cells.append(f"{wall / 60:13.1f}")
             if wall <= TARGET_S and (best is None or (n * c, n) < (best[0], best[1])):
                 best = (n * c, n, c, wall)

@@ -58,7 +58,7 @@ class _Timer:
 
 
 @contextmanager
-def _timed() -> Iterator[tuple[_Timer, _Timer]]:
+def timed_loop() -> Iterator[tuple[_Timer, _Timer]]:
     """(the control loop's ticks, PyBullet's steps), timed while the block runs."""
     ticks, steps = _Timer(), _Timer()
     real_tick, real_step = ControlLoop.tick, pb.stepSimulation
@@ -75,7 +75,7 @@ def _measure(task: str, entry: str, index: int, fidelity: str) -> None:
     trials = [t for t in expand(SuiteSpec("speed", (load_task(task),)), 0) if t.entry == entry]
     trial = trials[index]
     run_trial(trial, fidelity)  # warm: modules, meshes, the model file
-    with _timed() as (ticks, steps):
+    with timed_loop() as (ticks, steps):
         t0 = time.perf_counter()
         record = run_trial(trial, fidelity)
         wall = time.perf_counter() - t0
