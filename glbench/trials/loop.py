@@ -70,7 +70,8 @@ class DriveAtRest:
         if abs(self.loop.reading.velocity_rad_s) > REST_SPEED_RAD_S:
             self.moved, self.still_ticks = True, 0
             return False
-        self.still_ticks += self.moved
+        if self.moved:  # standing before the first turn is not rest
+            self.still_ticks += 1
         return self.still_ticks >= self.needed
 
 
