@@ -47,7 +47,6 @@ def test_the_grasp_ends_once_the_drive_has_rested():
 
         def at(self, speed_rad_s):
             self.reading = DriverReading(0.0, 0.0, 0.0, speed_rad_s)
-            return self
 
     loop = Loop()
     rest = DriveAtRest(loop)

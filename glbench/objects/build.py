@@ -1,9 +1,9 @@
 """From an object spec to the files in its folder: a watertight visual mesh (the
 union of its pieces), a collision mesh (the convex pieces, one ``o`` group each, which
 PyBullet loads as a compound of convex hulls, each shrunk by the margin Bullet sweeps it
-with, the object's ``collision_margin_m``, so that it collides at the spec's faces), and a URDF
-with the mass, the centre of mass and the inertia tensor computed from the mesh at the
-density that gives the spec's mass. Compliant objects get two links (the halves on
+with, the object's ``collision_margin_m``, so that it collides at the spec's faces), and
+a URDF with the mass, the centre of mass and the inertia tensor computed from the mesh at
+the density that gives the spec's mass. Compliant objects get two links (the halves on
 either side of x = 0) on a prismatic joint along x.
 
 The files are written by :func:`generate_objects` and checked by :func:`stale_objects`
