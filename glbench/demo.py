@@ -34,6 +34,9 @@ STALL_CURRENT_SHARE = 0.9
 """... with the current at 90 % of its limit or more ..."""
 STALL_S = 0.1
 """... for 0.1 s (100 control periods): a squeeze, not a current spike."""
+CYLINDER_FRICTION = 0.8
+"""The demo cylinder's friction against the pads (designed: the top of rubber on hard
+plastic's 0.4–0.8); its set-up states it to the estimator."""
 
 
 @dataclass(frozen=True)
@@ -132,11 +135,14 @@ def _pick(
         grasp_z = 0.5 * height_m  # the tcp at the cylinder's mid-height
         above = kin.ik(kin.pointing_down([0.0, 0.0, grasp_z + lift_m]), np.array(kin.spec.home_rad))
         sim = ArmSim(world, kin, above)
-        obj = world.add_cylinder(radius_m, height_m, (0.0, 0.0, 0.5 * height_m), mass_kg=mass_kg, friction=0.8)
+        obj = world.add_cylinder(
+            radius_m, height_m, (0.0, 0.0, 0.5 * height_m), mass_kg=mass_kg, friction=CYLINDER_FRICTION
+        )
         rig = GripperRig(world, sim.gripper, MotorDriver(DEFAULT_PARAMS, seed=seed), obj=obj, actors=[sim])
-        # the passive estimator: told the grasp's width and the pose the hand starts in, where
-        # its encoder reads zero (a real driver homes there)
-        estimator = MSLSTMEstimator(GraspSetup(2.0 * radius_m, start_theta1_rad=rig.truth().theta_rad["r"][0]))
+        # the passive estimator: told the grasp's width, the pose the hand starts in, where
+        # its encoder reads zero (a real driver homes there), and the cylinder's friction
+        start = rig.truth().theta_rad["r"][0]
+        estimator = MSLSTMEstimator(GraspSetup(2.0 * radius_m, start, CYLINDER_FRICTION))
 
         def estimate(reading: DriverReading) -> None:
             latest.append(estimator.update(reading).force_n)

@@ -15,6 +15,7 @@ from glbench.bench.dataset import BLOCK, PINCHES, SENSOR, SequenceSpec, generate
 from glbench.driver import DriverReading
 from glbench.errors import ParameterError
 from glbench.mechanism import DEFAULT_PARAMS as P
+from glbench.sensing.base import GraspSetup
 from glbench.sensing.data import load_dataset
 from glbench.sensing.features import FeatureStream, batch_features
 from glbench.sensing.ms import ParallelPath
@@ -359,3 +360,39 @@ def test_a_model_file_is_checked_against_its_sha256(model_file, tmp_path, mutate
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "bad.pt" in err and match in err
     assert not out.exists()  # refused before any work
+
+
+def test_the_wrap_s_friction_opposes_each_pad_s_slide_and_lowers_the_force():
+    """With the set-up's friction, each contact's friction dissipates along the slide
+    FRICTION_SLIP names (μ·s·v > 0), and the summed force at the same current is lower
+    than the frictionless one, by about 1/(1 + μ·cot θ1) where the first phalanx alone
+    presses (its pad creeps along the rocker plate's arc)."""
+    from glbench.mechanism.kinematics import crank_angle
+    from glbench.mechanism.statics import tangential_jacobian
+    from glbench.objects.family import placement
+    from glbench.sensing.ms_lstm import FRICTION_SLIP, EnvelopingForce
+
+    for deg in (36, 45, 54):
+        where = placement(deg)
+        t1 = where.switch_theta1_rad
+        at_switch = float(crank_angle(P, t1, P.alpha_parallel_rad - t1, 0.0))
+        dry = EnvelopingForce(t1, 2.0 * where.radius_m, at_switch)
+        wet = EnvelopingForce(t1, 2.0 * where.radius_m, at_switch, friction=0.5)
+        theta2 = P.alpha_parallel_rad - t1
+        mu = EnvelopingForce._friction(P, np.full(3, t1), np.full(3, theta2), np.radians([2.0, 8.0, 14.0]),
+                                       np.array([[0.0, 0.03, 0.01]] * 3), 2, 0.5)  # fmt: skip
+        jt = tangential_jacobian(P, t1, theta2, np.radians([2.0, 8.0, 14.0]), [0.0, 0.03, 0.01])
+        assert np.all(mu[:, 1] * (jt[:, 1, :] @ np.array(FRICTION_SLIP["first"])) > 0.0)
+        assert np.all(mu[:, 2] * (jt[:, 2, :] @ np.array(FRICTION_SLIP["distal"])) > 0.0)
+        ta = at_switch + 0.3 * (wet.theta_a[-1] - at_switch)
+        for current in (1.5, 2.5, 3.5):
+            assert wet.force_n(ta, current) < dry.force_n(ta, current)
+        a_dry, b_dry = dry._turning[0][0], dry._turning[1][0]
+        a_wet, b_wet = wet._turning[0][0], wet._turning[1][0]
+        assert b_wet / b_dry == pytest.approx(1.0 / (1.0 + 0.5 / math.tan(t1)), rel=0.02), deg
+        assert a_wet != a_dry
+    for bad in (-0.1, math.nan):
+        with pytest.raises(ParameterError, match=r"setup\.friction"):
+            EnvelopingForce(t1, 2.0 * where.radius_m, at_switch, friction=bad)
+        with pytest.raises(ParameterError, match=r"setup\.friction"):
+            GraspSetup(0.1, None, bad)

@@ -88,3 +88,25 @@ def test_force_feedback_on_ms_lstm_lands_on_the_set_force(theta1_deg, set_force_
     finally:
         bench.rig.world.close()
     assert result.measured_force_n == pytest.approx(set_force_n, rel=FORCE_FEEDBACK_TOLERANCE)
+
+
+WRAP_TOLERANCE = 0.05
+"""Force feedback on ms-lstm wraps a cylinder to within 5 % of the set force at 150 N,
+its estimate within 5 % of the dynamometer (the CHANGELOG gives the sets' figures)."""
+
+
+@pytest.mark.parametrize("theta1_deg", [39, 51])
+def test_force_feedback_on_ms_lstm_wraps_a_held_out_cylinder_at_the_set_force(theta1_deg):
+    # the set-up states the cylinder's friction on the pads, which the wrap's statics
+    # takes in (frictionless, force feedback stopped far short of the set force here)
+    entry = parse_entry("gl-robot/ms-lstm/force-feedback")
+    bench = enveloping_bench(theta1_deg, 60.0, "transmission", seed=3)
+    assert bench.setup.friction == 0.5
+    estimator = make_estimator(entry, bench.setup, bench.sensor_force_n)
+    controller = make_controller(entry, estimator, 150.0, bench.speed_rpm)
+    try:
+        result = run_squeeze(bench, estimator, controller, settle_s=5.0, average_s=0.5)
+    finally:
+        bench.rig.world.close()
+    assert result.measured_force_n == pytest.approx(150.0, rel=WRAP_TOLERANCE)
+    assert result.estimated_force_n == pytest.approx(result.measured_force_n, rel=WRAP_TOLERANCE)

@@ -188,3 +188,60 @@ def test_the_scalar_table_is_numpys_interp_to_the_bit():
         assert table(x) == float(np.interp(x, xs, ys))
     with pytest.raises(ValueError, match="increase"):
         LinearTable([0.0, 1.0, 1.0], [0.0, 1.0, 2.0])
+
+
+def test_the_tangential_jacobian_is_the_pad_points_velocity_along_its_phalanx(params):
+    """J_t[j, i]: the velocity along phalanx j of its pad point (k_j along it, the pad
+    offset out along its inner normal) per unit θ̇_i, by finite differences of the
+    forward kinematics."""
+    rng = np.random.default_rng(5)
+    q = random_configurations(params, 50, seed=5)
+    k = _arms(params, len(q), rng)
+    jt = S.tangential_jacobian(params, q[:, 0], q[:, 1], q[:, 2], k)
+
+    def pad_points(qq):
+        o2, o3, _, _ = phalanx_points(params, qq[:, 0], qq[:, 1], qq[:, 2])
+        joints = (np.zeros_like(o2), o2, o3)
+        out = []
+        for j, angle in enumerate((qq[:, 0], qq[:, 0] + qq[:, 1], qq[:, 0] + qq[:, 1] + qq[:, 2])):
+            d = np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+            n = np.stack([-np.sin(angle), np.cos(angle)], axis=-1)
+            out.append(joints[j] + k[:, j, None] * d + params.pad_offset_m * n)
+        return out
+
+    h = 1e-6
+    for i in range(3):
+        e = np.zeros(3)
+        e[i] = h
+        plus, minus = pad_points(q + e), pad_points(q - e)
+        for j in range(3):
+            angle = q[:, : j + 1].sum(axis=1)
+            d = np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+            # the pad point moves with its phalanx: hold k_j fixed in the moving frame
+            velocity = np.sum((plus[j] - minus[j]) / (2 * h) * d, axis=-1)
+            np.testing.assert_allclose(jt[:, j, i], velocity if i <= j else 0.0, atol=1e-7)
+
+
+def test_friction_at_the_limit_of_its_cone_enters_the_power_balance(params):
+    """With friction μ·s, the virtual power of the normal and friction forces along the
+    allowed motions equals that of the joint torques; with none it is Eq. 34's statics to
+    the bit, and friction against the motion lowers the normal force."""
+    t1 = parallel_samples(params, 20)
+    q = np.stack([t1, params.alpha_parallel_rad - t1], axis=-1)
+    k = np.tile([0.0, 0.03, 0.5 * params.l3_m], (len(q), 1))
+    stops = (S.Stop.PARALLELOGRAM,)
+    mask = (False, True, True)
+    t3 = np.full(len(q), 10.0 * DEG)
+    base = S.constrained_contact_forces(params, 8.0, q[:, 0], q[:, 1], t3, k, mask, stops)
+    same = S.constrained_contact_forces(params, 8.0, q[:, 0], q[:, 1], t3, k, mask, stops, np.zeros(3))
+    np.testing.assert_array_equal(base.forces_n, same.forces_n)
+    mu = np.array([0.0, 0.5, -0.5])
+    fric = S.constrained_contact_forces(params, 8.0, q[:, 0], q[:, 1], t3, k, mask, stops, mu)
+    jac = S.jacobian(params, q[:, 1], t3, k) + mu[None, :, None] * S.tangential_jacobian(
+        params, q[:, 0], q[:, 1], t3, k
+    )
+    tau = S.joint_torques(params, 8.0, q[:, 0], q[:, 1], t3)
+    for motion in ([1.0, -1.0, 0.0], [0.0, 0.0, 1.0]):
+        v = jac @ np.array(motion)
+        np.testing.assert_allclose(np.sum(fric.forces_n * v, axis=-1), tau @ np.array(motion), rtol=1e-10, atol=1e-10)
+    assert not np.allclose(fric.forces_n, base.forces_n)

@@ -92,8 +92,12 @@ class Gripper(Protocol):
 
     spec: GripperSpec
 
-    def squeeze_bench(self, pose: Mapping[str, float], speed: float, fidelity: str, seed: int) -> SqueezeBench:
-        """The force sensor between the pads at ``pose`` (Fig. 10-A)."""
+    def squeeze_bench(
+        self, pose: Mapping[str, float], speed: float, fidelity: str, seed: int, *, sensor_friction: float = 0.0
+    ) -> SqueezeBench:
+        """The force sensor between the pads at ``pose`` (Fig. 10-A), its faces frictionless
+        or with Coulomb friction ``sensor_friction`` against the pads.
+        """
         ...
 
     def reference_bench(self, fidelity: str, seed: int) -> SqueezeBench:
@@ -110,9 +114,12 @@ class Gripper(Protocol):
         """The elastic ring between the pads (Figs. 14, 16)."""
         ...
 
-    def cylinder_bench(self, theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> PullBench:
-        """The graded cylinder that switches at ``theta1_deg``, to wrap (only for a
-        gripper whose :attr:`GripperSpec.grasps` include ``enveloping``).
+    def cylinder_bench(
+        self, theta1_deg: float, speed_rpm: float, fidelity: str, seed: int, *, sides: int = 0
+    ) -> PullBench:
+        """The graded cylinder that switches at ``theta1_deg``, or (``sides`` > 0) the
+        regular prism inscribed in it (:func:`glbench.objects.family.prism_section`), to
+        wrap (only for a gripper whose :attr:`GripperSpec.grasps` include ``enveloping``).
         """
         ...
 

@@ -38,6 +38,7 @@ __all__ = [
     "jacobian",
     "joint_torques",
     "spring_torques",
+    "tangential_jacobian",
     "transmission_ic",
     "transmission_matrix",
     "transmission_numeric",
@@ -74,6 +75,29 @@ def jacobian(params: GLRobotParams, theta2: ArrayLike, theta3: ArrayLike, k: Arr
     j[..., 2, 1] = k3 + params.l2_m * np.cos(t3)
     j[..., 2, 2] = k3
     return j
+
+
+def tangential_jacobian(
+    params: GLRobotParams, theta1: ArrayLike, theta2: ArrayLike, theta3: ArrayLike, k: ArrayLike
+) -> Array:
+    """J_t, shape ``(..., 3, 3)``: entry (j, i) is the moment about joint O_i (closing
+    positive) of a unit force on the object along phalanx j's direction (O_j towards its
+    tip), at its pad point — k_j along the phalanx and the pad offset out along its inner
+    normal; equally that pad point's velocity along the phalanx per unit θ̇_i. Zero for
+    i > j. The friction counterpart of J (Eq. 19), whose rows are the normal forces'.
+    """
+    t1, t2, t3 = _angles(theta1, theta2, theta3)
+    kk = np.broadcast_to(np.asarray(k, dtype=float), (*t1.shape, 3))
+    o2, o3, _, _ = phalanx_points(params, t1, t2, t3)
+    joints = (np.zeros_like(o2), o2, o3)
+    out = np.zeros((*t1.shape, 3, 3))
+    for j, angle in enumerate((t1, t1 + t2, t1 + t2 + t3)):
+        direction = np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+        normal = np.stack([-np.sin(angle), np.cos(angle)], axis=-1)  # inner normal
+        point = joints[j] + kk[..., j, None] * direction + params.pad_offset_m * normal
+        for i in range(j + 1):
+            out[..., j, i] = cross2(point - joints[i], direction)
+    return out
 
 
 def transmission_ic(params: GLRobotParams, theta1: ArrayLike, theta2: ArrayLike, theta3: ArrayLike) -> Array:
@@ -293,11 +317,18 @@ def constrained_contact_forces(
     k: ArrayLike,
     in_contact: Sequence[bool],
     stops: Sequence[str] = (),
+    friction: ArrayLike | None = None,
 ) -> ConstrainedStatics:
     """Contact forces with some stops engaged: the power balance of Eq. 13 over the
     joint motions the stops allow, θ̇ = S q̇ with S spanning the null space of the
     engaged stops' gradients G, so (J S)ᵀ F = Sᵀ τ'. The stop reactions λ follow from
     τ' − Jᵀ F + Gᵀ λ = 0.
+
+    ``friction`` (``(..., 3)``, one per phalanx; None: frictionless, as Eq. 34) adds
+    Coulomb friction at the limit of its cone: phalanx j's pad pushes the object along
+    its own direction with friction_j × its normal force, friction_j = μ·s_j where s_j =
+    ±1 is the direction its pad slides along the phalanx. J's rows become
+    J + diag(friction)·J_t (:func:`tangential_jacobian`), and F are still the normal forces.
 
     With no stops and all contacts this equals :func:`contact_forces`. In parallel mode
     (case 1: distal contact, parallelogram and θ3 stops engaged) S = (1, −1, 0)ᵀ and
@@ -328,6 +359,9 @@ def constrained_contact_forces(
         )
     tau = joint_torques(params, tau_a, t1, t2, t3)
     jac = jacobian(params, t2, t3, kk)
+    if friction is not None:
+        mu = np.broadcast_to(np.asarray(friction, dtype=float), (*t1.shape, 3))
+        jac = jac + mu[..., :, None] * tangential_jacobian(params, t1, t2, t3, kk)
     js = (jac @ s_mat)[..., idx, :]  # (..., n_contacts, m)
     lhs = np.swapaxes(js, -1, -2)  # (JS)ᵀ restricted to the contacts: (..., m, n)
     rhs = (tau @ s_mat)[..., None]

@@ -26,7 +26,7 @@ import numpy as np
 
 from glbench.errors import KinematicsError
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
-from glbench.mechanism.closing import Circle, first_contact
+from glbench.mechanism.closing import Circle, Polygon, first_contact
 from glbench.mechanism.workspace import pad_faces, parallel_gap
 
 __all__ = [
@@ -39,7 +39,9 @@ __all__ = [
     "family",
     "family_names",
     "placement",
+    "prism_section",
     "render_family_spec",
+    "section_area_ratio",
 ]
 
 FAMILY_DEG = tuple(range(30, 61, 2))
@@ -146,6 +148,29 @@ def _proximal_first(params: GLRobotParams, theta1_rad: float) -> Placement | Non
     if hit is None or hit[0] != 3 or abs(hit[1] - theta1_rad) > SWITCH_TOLERANCE_RAD:
         return None
     return Placement(r, CASE3_CENTER_HEIGHT_M, 3, hit[1])
+
+
+def prism_section(sides: int, radius_m: float, center_height_m: float) -> Polygon:
+    """The section in the hand plane (x across the hand, z along the approach) of the
+    prism of ``sides`` inscribed in a cylinder of ``radius_m`` whose axis is
+    ``center_height_m`` beyond the proximal joints: a corner at each side (±x).
+
+    A graded cylinder's prism keeps its width across the closing direction, its
+    placement, length and material. Lying inside the cylinder and touching the upright
+    intermediate pad at that corner, the cylinder's own first contact, it switches where
+    the cylinder does wherever that is case 2; a case-3 cylinder meets the proximal pad
+    off any corner, so no prism stands in for it. The distal then meets a face or an
+    edge where it would meet the cylinder's arc: a shape the estimator was not trained
+    on (cylinders only).
+    """
+    angles = [2.0 * math.pi * k / sides for k in range(sides)]
+    return Polygon(tuple((radius_m * math.cos(a), center_height_m + radius_m * math.sin(a)) for a in angles))
+
+
+def section_area_ratio(sides: int) -> float:
+    """The section's area over its circle's: 1 for the cylinder (``sides`` 0), and
+    (n / 2π)·sin(2π / n) for the inscribed regular n-gon (2/π for a square)."""
+    return 1.0 if sides == 0 else sides / (2.0 * math.pi) * math.sin(2.0 * math.pi / sides)
 
 
 def placement(theta1_deg: float, params: GLRobotParams = DEFAULT_PARAMS) -> Placement:

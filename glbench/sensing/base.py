@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from glbench.driver.types import DriverReading
+from glbench.errors import ParameterError
 from glbench.mechanism.params import GraspMode
 
 __all__ = ["Estimate", "Estimator", "GraspSetup", "LowPass"]
@@ -24,10 +25,19 @@ class GraspSetup:
         start_theta1_rad: GL-Robot's θ1 where its encoder reads zero [rad] (a real driver
             homes against a stop at power-up; the benches start the fingers at a known
             pose), or None if unknown.
+        friction: the Coulomb friction between the pads and the object, from what the
+            object is made of (its spec's nominal figure, as a researcher would measure it
+            with a tilt test; never the simulator's draw), or 0 where the set-up does not
+            state it (frictionless, as the paper's Eq. 34).
     """
 
     gap_m: float
     start_theta1_rad: float | None = None
+    friction: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.friction) and self.friction >= 0.0):
+            raise ParameterError("setup.friction", f"must be a finite number >= 0, got {self.friction!r}")
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,10 @@ of the paper's multi-point set-up, Fig. 10-D, reads it):
   lead screw and slider-crank, then the actuation loop closed with θ1, θ2 locked:
   :func:`~glbench.mechanism.kinematics.theta3_from_actuator`), τa from the current, and
   the contact forces by the power balance over the motions the grasp leaves
-  (:func:`~glbench.mechanism.statics.constrained_contact_forces`). Which phalanx met
+  (:func:`~glbench.mechanism.statics.constrained_contact_forces`), with the pads'
+  Coulomb friction on the object at the set-up's coefficient, at the edge of its cone
+  and against each pad's slide as the wrap loads it (:data:`FRICTION_SLIP`; 0, the
+  paper's frictionless Eq. 34, where the set-up states none). Which phalanx met
   the object follows from the switch angle and the set-up's width
   (:class:`EnvelopingForce`):
 
@@ -83,7 +86,7 @@ from glbench.errors import GLBenchError, ParameterError
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.drive import actuator_torque
 from glbench.mechanism.kinematics import nut_position, theta3_from_actuator
-from glbench.mechanism.statics import Stop, constrained_contact_forces
+from glbench.mechanism.statics import Stop, constrained_contact_forces, tangential_jacobian
 from glbench.mechanism.workspace import crank_travel, pad_faces, parallel_gap
 from glbench.sensing.base import Estimate, GraspSetup
 from glbench.sensing.features import FeatureStream
@@ -94,6 +97,7 @@ from glbench.sensing.switch import Compensation, SwitchDetector
 
 __all__ = [
     "DEFAULT_MODEL_PATH",
+    "FRICTION_SLIP",
     "MODEL_FORMAT",
     "EnvelopingForce",
     "MSLSTMEstimator",
@@ -126,6 +130,14 @@ CASE2_RADIUS_TOLERANCE_M = 0.002
 """A switch is case 2 (the intermediate met the object first) where the set-up's radius
 is within 2 mm of the one that spans the upright intermediate pads at the switch angle
 (about 2° of θ1 at the family's angles, twenty times the compensated angle's error)."""
+FRICTION_SLIP: dict[str, tuple[float, float, float]] = {"first": (1.0, -1.0, 0.0), "distal": (0.0, 0.0, 1.0)}
+"""The joint motion (θ̇1, θ̇2, θ̇3) each contact's pad slides along while a wrap loads it,
+which sets its friction's direction (at the edge of its cone: a compliant pad slides a
+little as its load grows): the first phalanx to meet the object creeps on with θ1 closing
+and θ2 on the rocker plate's stop, the distal turns in with θ3. Chosen by measurement
+against the dynamometer at ``transmission`` (the CHANGELOG gives the figures): sliding
+the distal with the first phalanx's creep instead gave a cylinder's wrap a negative
+intermediate force."""
 DEFAULT_MODEL_PATH = data_dir("assets") / "sensing" / "ms_lstm.pt"
 """The trained model shipped with glbench (``glbench sensing train`` writes it)."""
 
@@ -302,6 +314,9 @@ class EnvelopingForce:
         theta1_rad: the compensated critical θ1 [rad].
         width_m: the object's width as the set-up states it [m] (a cylinder's diameter).
         theta_a_from_rad: the crank angle at the switch [rad].
+        friction: the pads' friction on the object as the set-up states it (0:
+            frictionless, Eq. 34). The contacts slide as the wrap loads them, so their
+            friction stands at the edge of its cone (:data:`FRICTION_SLIP`).
         samples: table points.
 
     Raises:
@@ -317,7 +332,10 @@ class EnvelopingForce:
         params: GLRobotParams = DEFAULT_PARAMS,
         motor: MotorParams = DEFAULT_MOTOR,
         samples: int = 64,
+        friction: float = 0.0,
     ) -> None:
+        if not (math.isfinite(friction) and friction >= 0.0):
+            raise ParameterError("setup.friction", f"must be a finite number >= 0, got {friction!r}")
         radius = 0.5 * width_m
         # the intermediate pads stand on the distal pads' line in parallel mode: an object
         # that spans them at θ1 is as wide as the parallel gap there
@@ -364,20 +382,41 @@ class EnvelopingForce:
         alone = (first == 1, first == 2, False)
 
         both = (first == 1, first == 2, True)
+        mu = self._friction(params, t1, t2, theta3, k, first, friction) if friction > 0.0 else None
 
         def wrapped(tau_a: np.ndarray) -> np.ndarray:  # both pressing: (f_first, f3)
-            out = constrained_contact_forces(params, tau_a, t1, t2, theta3, k, both, (Stop.PARALLELOGRAM,))
+            out = constrained_contact_forces(params, tau_a, t1, t2, theta3, k, both, (Stop.PARALLELOGRAM,), mu)
             return np.asarray(out.forces_n[..., [first - 1, 2]])
 
         def turning(tau_a: np.ndarray) -> np.ndarray:  # the distal off the object, θ3 held where the loop puts it
             stops = (Stop.PARALLELOGRAM, Stop.THETA3_HELD)
             return np.asarray(
-                constrained_contact_forces(params, tau_a, t1, t2, theta3, k, alone, stops).forces_n[..., first - 1]
+                constrained_contact_forces(params, tau_a, t1, t2, theta3, k, alone, stops, mu).forces_n[..., first - 1]
             )
 
         self.offset_n, self.slope_n_per_a = affine(lambda tau: wrapped(tau).sum(axis=-1))
         self._distal = affine(lambda tau: wrapped(tau)[..., 1])
         self._turning = affine(turning)
+
+    @staticmethod
+    def _friction(
+        params: GLRobotParams,
+        t1: np.ndarray,
+        t2: np.ndarray,
+        theta3: np.ndarray,
+        k: np.ndarray,
+        first: int,
+        friction: float,
+    ) -> np.ndarray:
+        """μ·s per phalanx at each table point (:func:`constrained_contact_forces`): each
+        contact's pad slides along the motion of :data:`FRICTION_SLIP`, and friction on
+        the object points the way its pad slides.
+        """
+        jt = tangential_jacobian(params, t1, t2, theta3, k)
+        mu = np.zeros((len(t1), 3))
+        for phalanx, motion in ((first, FRICTION_SLIP["first"]), (3, FRICTION_SLIP["distal"])):
+            mu[:, phalanx - 1] = friction * np.sign(jt[:, phalanx - 1, :] @ np.asarray(motion))
+        return mu
 
     def distal_angle_rad(self, theta_a_rad: float) -> float:
         """θ3 [rad] where the loop puts it at crank angle ``theta_a_rad``, θ1 and θ2 locked."""
@@ -467,7 +506,8 @@ class MSLSTMEstimator:
     """The ``ms-lstm`` estimator for GL-Robot.
 
     Args:
-        setup: the set-up (its start θ1 homes the encoder; its gap is the object's width).
+        setup: the set-up (its start θ1 homes the encoder; its gap is the object's width;
+            its friction enters the enveloping statics).
         model: the trained model (default: the shipped one).
         params: GL-Robot's parameters.
         motor: the motor's parameters.
@@ -515,7 +555,9 @@ class MSLSTMEstimator:
             ta = self._crank.theta_a(f.encoder_rad)
             if self._enveloping is None:  # the switch's tick
                 try:
-                    self._enveloping = EnvelopingForce(switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor)
+                    self._enveloping = EnvelopingForce(
+                        switch.theta1_rad, self.setup.gap_m, ta, self.params, self.motor, friction=self.setup.friction
+                    )
                 except ParameterError:  # the geometry rules the switch out: stay parallel
                     self.detector.rejected, self.detector.switch = switch, None
         if self._enveloping is not None and not self._turned_in:

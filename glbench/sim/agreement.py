@@ -72,9 +72,7 @@ def pinch_rig(
         world, params, T_flange_to_world=SIDEWAYS, theta=(start, params.alpha_parallel_rad - start, 0.0)
     )
     points = post_points(params, (t1, params.alpha_parallel_rad - t1, 0.0), [0.5 * params.l3_m], [3])
-    fixture = SlidingPosts(world, SIDEWAYS, points)
-    if friction:
-        pb.changeDynamics(fixture.body, 0, lateralFriction=friction, physicsClientId=world.client)
+    fixture = SlidingPosts(world, SIDEWAYS, points, friction=friction)
     return GripperRig(world, robot, MotorDriver(params, seed=seed, noise=noise), obj=fixture.body, actors=[fixture])
 
 

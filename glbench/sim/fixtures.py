@@ -9,12 +9,14 @@ each phalanx are the ground truth that the model's contact forces are checked ag
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 import pybullet as pb
 
 from glbench.description.gl_robot import BODY
+from glbench.errors import ParameterError
 from glbench.mechanism.params import GLRobotParams
 from glbench.mechanism.workspace import pad_faces
 from glbench.sim.gl_robot import Pose
@@ -119,10 +121,14 @@ class CentredSlide:
         force = -self.CENTRING_STIFFNESS_N_PER_M * x - self.CENTRING_DAMPING_N_S_PER_M * v
         pb.setJointMotorControl2(self.body, 0, pb.TORQUE_CONTROL, force=force, physicsClientId=c)
 
-    def _frictionless(self) -> None:
-        # Eq. 34 assumes normal contact forces (paper, section II-C)
+    def _faces(self, friction: float) -> None:
+        # frictionless by default: Eq. 34 assumes normal contact forces (paper, section
+        # II-C); a real sensor's face has friction (the pads' own coefficient is 1, and
+        # PyBullet multiplies the two bodies' coefficients, so ``friction`` is the pair's)
+        if not (math.isfinite(friction) and friction >= 0.0):
+            raise ParameterError("sensor_friction", f"must be a finite number >= 0, got {friction!r}")
         pb.changeDynamics(
-            self.body, 0, lateralFriction=0.0, spinningFriction=0.0, rollingFriction=0.0,
+            self.body, 0, lateralFriction=friction, spinningFriction=0.0, rollingFriction=0.0,
             physicsClientId=self.world.client,
         )  # fmt: skip
 
@@ -136,10 +142,16 @@ class SlidingPosts(CentredSlide):
         T_flange_to_world: the gripper's mounting pose.
         points_hand_m: post centres in the hand (``gl_flange``) frame.
         mass_kg: the sliding body's mass.
+        friction: the tips' Coulomb friction against the pads (0: frictionless).
     """
 
     def __init__(
-        self, world: World, T_flange_to_world: Pose, points_hand_m: Sequence[np.ndarray], mass_kg: float = 2.0
+        self,
+        world: World,
+        T_flange_to_world: Pose,
+        points_hand_m: Sequence[np.ndarray],
+        mass_kg: float = 2.0,
+        friction: float = 0.0,
     ) -> None:
         c = world.client
         self.world = world
@@ -156,13 +168,13 @@ class SlidingPosts(CentredSlide):
             physicsClientId=c,
         )
         self.body = slide_body(world, shape, centre, rot @ np.array([1.0, 0.0, 0.0]), mass_kg)
-        self._frictionless()
+        self._faces(friction)
 
 
 class SensorBlock(CentredSlide):
     """A force sensor's block between two parallel pads: a box ``width_m`` thick along
-    the closing axis, on a free slide along it, frictionless (the sensor measures the
-    normal force).
+    the closing axis, on a free slide along it (the sensor measures the normal force),
+    its faces frictionless unless ``friction`` says.
 
     Args:
         world: the world.
@@ -171,6 +183,7 @@ class SensorBlock(CentredSlide):
         closing_axis_hand: the closing axis (hand frame, unit).
         width_m: the block's thickness between the pads [m].
         mass_kg: the sliding body's mass.
+        friction: the faces' Coulomb friction against the pads (0: frictionless).
     """
 
     DEPTH_M = 0.03
@@ -184,6 +197,7 @@ class SensorBlock(CentredSlide):
         closing_axis_hand: Sequence[float],
         width_m: float,
         mass_kg: float = 2.0,
+        friction: float = 0.0,
     ) -> None:
         c = world.client
         self.world = world
@@ -196,7 +210,7 @@ class SensorBlock(CentredSlide):
             pb.GEOM_BOX, halfExtents=list(half), collisionFrameOrientation=list(orn), physicsClientId=c
         )
         self.body = slide_body(world, shape, np.array(pos) + rot @ centre_hand_m, rot @ axis, mass_kg)
-        self._frictionless()
+        self._faces(friction)
 
 
 class Holder:

@@ -18,6 +18,7 @@ from glbench.errors import InvalidSimulation, ParameterError
 from glbench.sim.settings import SimSettings
 
 __all__ = [
+    "PRISM_COLLISION_MARGIN_M",
     "TABLE_FRICTION",
     "TABLE_SIZE_M",
     "World",
@@ -31,6 +32,12 @@ TABLE_SIZE_M = (1.2, 0.8, 0.05)
 """A lab table top (designed)."""
 TABLE_FRICTION = 0.5
 """Coulomb friction of the table top: laminate against plastic or metal, 0.4–0.6."""
+PRISM_COLLISION_MARGIN_M = 0.0003
+"""The collision margin of a prism built by :meth:`World.add_prism` (measured: a hull
+made with ``createCollisionShape`` collides PyBullet's 1 mm margin beyond its faces and
+corners). Its faces are moved in by the margin, so they collide where stated; its corners
+are swept round by it and stand m·(1/cos(π/n) − 1) short of the circle: 0.12 mm for a
+square, 0.05 mm for a hexagon at 0.3 mm (at 1 mm, 0.41 mm for a square)."""
 
 
 def name_maps(body: int, client: int) -> tuple[dict[str, int], dict[str, int]]:
@@ -145,6 +152,38 @@ class World:
             raise ParameterError("radius_m", "cylinder radius and length must be > 0")
         col = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=radius_m, height=length_m, physicsClientId=self.client)
         return self._add_body(col, mass_kg, position_m, orientation_xyzw, friction)
+
+    def add_prism(
+        self,
+        sides: int,
+        circumradius_m: float,
+        length_m: float,
+        position_m: tuple[float, float, float],
+        *,
+        orientation_xyzw: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0),
+        mass_kg: float = 0.0,
+        friction: float = 0.5,
+    ) -> int:
+        """A right prism whose section is the regular ``sides``-gon with its corners on a
+        circle of ``circumradius_m``, one corner on the local +x axis, its axis along its
+        local z (static when ``mass_kg`` is 0). It collides at its stated size: the hull is
+        shrunk by :data:`PRISM_COLLISION_MARGIN_M`, the margin Bullet sweeps it by.
+        """
+        if not (isinstance(sides, int) and sides >= 3):
+            raise ParameterError("sides", f"a prism needs an integer >= 3 sides, got {sides!r}")
+        if not (circumradius_m > 0.0 and length_m > 2.0 * PRISM_COLLISION_MARGIN_M):
+            raise ParameterError("circumradius_m", "prism radius and length must be > 0")
+        m = PRISM_COLLISION_MARGIN_M
+        r = circumradius_m - m / math.cos(math.pi / sides)  # each face moved in by the margin
+        if r <= 0.0:
+            raise ParameterError("circumradius_m", f"a prism narrower than its {m * 1e3:g} mm collision margin")
+        half = 0.5 * length_m - m
+        angles = [2.0 * math.pi * k / sides for k in range(sides)]
+        vertices = [[r * math.cos(a), r * math.sin(a), z] for a in angles for z in (-half, half)]
+        col = pb.createCollisionShape(pb.GEOM_MESH, vertices=vertices, physicsClientId=self.client)
+        body = self._add_body(col, mass_kg, position_m, orientation_xyzw, friction)
+        pb.changeDynamics(body, -1, collisionMargin=m, physicsClientId=self.client)
+        return body
 
     def _add_body(
         self,

@@ -72,9 +72,12 @@ class GLRobotOnBench:
             return float(pose["theta1_deg"])
         return math.degrees(theta1_for_gap(DEFAULT_PARAMS, _pose(pose, "size_m", self.spec.name)))
 
-    def squeeze_bench(self, pose: Mapping[str, float], speed: float, fidelity: str, seed: int) -> SqueezeBench:
+    def squeeze_bench(
+        self, pose: Mapping[str, float], speed: float, fidelity: str, seed: int, *, sensor_friction: float = 0.0
+    ) -> SqueezeBench:
         """See :meth:`glbench.grippers.Gripper.squeeze_bench`."""
-        return gl_robot_squeeze_bench(_pose(pose, "theta1_deg", self.spec.name), speed, fidelity, seed)
+        theta1 = _pose(pose, "theta1_deg", self.spec.name)
+        return gl_robot_squeeze_bench(theta1, speed, fidelity, seed, face_friction=sensor_friction)
 
     def reference_bench(self, fidelity: str, seed: int) -> SqueezeBench:
         """See :meth:`glbench.grippers.Gripper.reference_bench`."""
@@ -89,9 +92,11 @@ class GLRobotOnBench:
         """See :meth:`glbench.grippers.Gripper.ring_bench`."""
         return gl_robot_ring_bench(speed, fidelity, seed)
 
-    def cylinder_bench(self, theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> PullBench:
+    def cylinder_bench(
+        self, theta1_deg: float, speed_rpm: float, fidelity: str, seed: int, *, sides: int = 0
+    ) -> PullBench:
         """See :meth:`glbench.grippers.Gripper.cylinder_bench`."""
-        return gl_cylinder_bench(f"cylinder_switch_{round(theta1_deg)}deg", speed_rpm, fidelity, seed)
+        return gl_cylinder_bench(f"cylinder_switch_{round(theta1_deg)}deg", speed_rpm, fidelity, seed, sides=sides)
 
     def pick_hand(self) -> PickHand:
         """See :meth:`glbench.grippers.Gripper.pick_hand`: GL-Robot in the arm's URDF."""
@@ -132,9 +137,12 @@ class BaselineOnBench:
         )
         self._hand: PickHand | None = None
 
-    def squeeze_bench(self, pose: Mapping[str, float], speed: float, fidelity: str, seed: int) -> SqueezeBench:
+    def squeeze_bench(
+        self, pose: Mapping[str, float], speed: float, fidelity: str, seed: int, *, sensor_friction: float = 0.0
+    ) -> SqueezeBench:
         """See :meth:`glbench.grippers.Gripper.squeeze_bench`."""
-        return baseline_squeeze_bench(self.cls, _pose(pose, "gap_m", self.spec.name), speed, fidelity, seed)
+        gap = _pose(pose, "gap_m", self.spec.name)
+        return baseline_squeeze_bench(self.cls, gap, speed, fidelity, seed, face_friction=sensor_friction)
 
     def reference_bench(self, fidelity: str, seed: int) -> SqueezeBench:
         """See :meth:`glbench.grippers.Gripper.reference_bench`."""
@@ -148,7 +156,9 @@ class BaselineOnBench:
         """See :meth:`glbench.grippers.Gripper.ring_bench`."""
         return baseline_ring_bench(self.cls, speed, fidelity, seed)
 
-    def cylinder_bench(self, theta1_deg: float, speed_rpm: float, fidelity: str, seed: int) -> PullBench:
+    def cylinder_bench(
+        self, theta1_deg: float, speed_rpm: float, fidelity: str, seed: int, *, sides: int = 0
+    ) -> PullBench:
         """A parallel gripper does not wrap.
 
         Raises:

@@ -231,6 +231,9 @@ class GraspPlan:
     current_limit_a: float
     held_m: tuple[float, float, float]
     tilt_rad: float = 0.0
+    friction: float = 0.0
+    """The object's friction against the pads (its spec's), which the plan tells the
+    estimator with the width."""
 
 
 @dataclass(frozen=True)
@@ -326,7 +329,7 @@ def plan_grasp(objects: ObjectSet, name: str, grasp: GraspSpec, params: GLRobotP
     current = max(current, MIN_CURRENT_A)
     return GraspPlan(
         (float(tcp[0]), float(tcp[1]), float(tcp[2])), grasp.yaw_rad, preshape, width, force, current,
-        (float(centre[0]), float(centre[1]), float(centre[2])), grasp.tilt_rad,
+        (float(centre[0]), float(centre[1]), float(centre[2])), grasp.tilt_rad, spec.friction,
     )  # fmt: skip
 
 
@@ -609,7 +612,7 @@ class GLRobotHand:
         self, loop: ControlLoop, plan: GraspPlan, close: PickClose, gentle: bool, truth: Callable[[], float]
     ) -> None:
         """See :class:`GLRobotHand`."""
-        setup = GraspSetup(plan.width_m, start_theta1_rad=self._preshape(plan).theta1_open_rad)
+        setup = GraspSetup(plan.width_m, self._preshape(plan).theta1_open_rad, plan.friction)
         slow = close.feedback and gentle
         speed = FRAGILE_SPEED_RPM if slow else SPEED_RPM
         ceiling = plan.current_limit_a if close.feedback else self.ceiling_a

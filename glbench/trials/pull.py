@@ -192,11 +192,14 @@ def gl_cylinder_bench(
     radial_offset_m: float = 0.0,
     friction_scale: float = 1.0,
     mass_scale: float = 1.0,
+    sides: int = 0,
 ) -> PullBench:
     """GL-Robot closing on a graded cylinder of the object set (its
     radius, length, mass and friction; a primitive cylinder), axis along the joint axes
     at its placement's height (``spec.mode_switch.center_height_m``): an
-    enveloping grasp.
+    enveloping grasp. ``sides`` > 0 puts the regular prism of that many sides inscribed in
+    it there instead (:func:`glbench.objects.family.prism_section`: a corner at each side
+    across the closing direction, the mass scaled by the section's area).
 
     The keywords perturb the set-up (the sensing dataset's domain randomisation): the
     fingers start ``start_before_deg`` of θ1 before the model's switch angle; the
@@ -207,6 +210,7 @@ def gl_cylinder_bench(
     from glbench.errors import ParameterError
     from glbench.mechanism import DEFAULT_PARAMS as P
     from glbench.objects import object_set
+    from glbench.objects.family import section_area_ratio
     from glbench.sim.agreement import SIDEWAYS, robot_class
     from glbench.sim.instruments import CylinderDynamometer
     from glbench.sim.rig import GripperRig
@@ -227,17 +231,25 @@ def gl_cylinder_bench(
     )
     # a primitive's axis is its local z: turned onto the hand's y (the joint axes)
     axis_orn = quaternion_product(orn, euler_quaternion((0.5 * math.pi, 0.0, 0.0)))
-    obj = world.add_cylinder(
-        radius, length, (float(centre[0]), float(centre[1]), float(centre[2])), orientation_xyzw=axis_orn,
-        mass_kg=spec.mass_kg * mass_scale + HOOK_KG, friction=spec.friction * friction_scale,
-    )  # fmt: skip
+    where = (float(centre[0]), float(centre[1]), float(centre[2]))
+    mass = spec.mass_kg * section_area_ratio(sides) * mass_scale + HOOK_KG
+    friction = spec.friction * friction_scale
+    if sides:  # the prism's local x is the hand's x after the turn: a corner on each side
+        obj = world.add_prism(sides, radius, length, where, orientation_xyzw=axis_orn, mass_kg=mass, friction=friction)
+    else:
+        obj = world.add_cylinder(radius, length, where, orientation_xyzw=axis_orn, mass_kg=mass, friction=friction)
     dynamometer = CylinderDynamometer(world, int(obj), robot.body, robot.link)
-    return _gl_bench(world, robot, int(obj), 2.0 * radius, t0, speed_rpm, seed, GripperRig, dynamometer.reading_n)
+    # the set-up states the object's width and its material's friction (the spec's, not
+    # the randomised draw)
+    return _gl_bench(
+        world, robot, int(obj), 2.0 * radius, t0, speed_rpm, seed, GripperRig, dynamometer.reading_n, spec.friction
+    )
 
 
-def _gl_bench(world, robot, obj, gap, start, speed_rpm, seed, rig_class, reading=None) -> PullBench:  # type: ignore[no-untyped-def]
+def _gl_bench(world, robot, obj, gap, start, speed_rpm, seed, rig_class, reading=None, friction=0.0) -> PullBench:  # type: ignore[no-untyped-def]
     """The squeeze and pull set-up; ``reading`` is the instrument's normal force (by
-    default a finger's phalanges summed from the ground truth, the mean of the two).
+    default a finger's phalanges summed from the ground truth, the mean of the two);
+    ``friction`` the object's friction against the pads as the set-up states it.
     """
     from glbench.driver import MotorDriver
     from glbench.sim.agreement import SIDEWAYS
@@ -253,21 +265,28 @@ def _gl_bench(world, robot, obj, gap, start, speed_rpm, seed, rig_class, reading
     def mode() -> GraspMode:
         return rig.truth().mode("r")
 
-    bench = SqueezeBench(rig, GraspSetup(gap, start), normal, speed_rpm)
+    bench = SqueezeBench(rig, GraspSetup(gap, start, friction), normal, speed_rpm)
     return PullBench(bench, obj, SIDEWAYS, (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), normal, mode)
 
 
 def enveloping_bench(
-    theta1_deg: float, speed_rpm: float, fidelity: str, seed: int, *, gripper: str = "gl-robot"
+    theta1_deg: float,
+    speed_rpm: float,
+    fidelity: str,
+    seed: int,
+    *,
+    gripper: str = "gl-robot",
+    sides: int = 0,
 ) -> SqueezeBench:
-    """``gripper`` (GL-Robot by default) about to wrap the graded cylinder that switches at
-    ``theta1_deg``, the cylinder fixed on its mount (the multi-point set-up, Fig. 10-D); the sensor is the
-    cylinder's dynamometer (:class:`glbench.sim.instruments.CylinderDynamometer`: a
-    finger's phalanges summed, the mean of the two fingers, at 0.1 N).
+    """``gripper`` (GL-Robot by default) about to wrap the graded cylinder that switches
+    at ``theta1_deg``, or (``sides`` > 0) the regular prism inscribed in it, fixed on
+    its mount (the multi-point set-up, Fig. 10-D); the sensor is the object's dynamometer
+    (:class:`glbench.sim.instruments.CylinderDynamometer`: a finger's phalanges summed,
+    the mean of the two fingers, at 0.1 N).
     """
     from glbench.grippers import gripper as find
 
-    pull = find(gripper).cylinder_bench(theta1_deg, speed_rpm, fidelity, seed)
+    pull = find(gripper).cylinder_bench(theta1_deg, speed_rpm, fidelity, seed, sides=sides)
     Holder(pull.squeeze.rig.world, pull.obj)
     return pull.squeeze
 

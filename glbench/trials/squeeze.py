@@ -56,11 +56,18 @@ class SqueezeBench:
 
 
 def squeeze_bench(
-    gripper: str, *, theta1_deg: float | None, gap_m: float | None, speed: float, fidelity: str, seed: int
+    gripper: str,
+    *,
+    theta1_deg: float | None,
+    gap_m: float | None,
+    speed: float,
+    fidelity: str,
+    seed: int,
+    sensor_friction: float = 0.0,
 ) -> SqueezeBench:
     """The force-sensor set-up for registered ``gripper`` (:func:`glbench.grippers.gripper`):
     at θ1 = ``theta1_deg`` or at ``gap_m``, as its spec poses it, closing at ``speed``
-    (rpm or m/s).
+    (rpm or m/s); the sensor's faces frictionless or with friction ``sensor_friction``.
     """
     from glbench.grippers import gripper as find
 
@@ -70,7 +77,7 @@ def squeeze_bench(
         from glbench.errors import ParameterError
 
         raise ParameterError(next(iter(pose)), f"{gripper!r} states its squeeze pose by {next(iter(pose))}")
-    return g.squeeze_bench(pose, speed, fidelity, seed)  # type: ignore[arg-type]
+    return g.squeeze_bench(pose, speed, fidelity, seed, sensor_friction=sensor_friction)  # type: ignore[arg-type]
 
 
 def gl_robot_squeeze_bench(
@@ -126,9 +133,11 @@ def open_baseline(cls: type[BaselineGripper], world: World, object_gap_m: float,
 
 
 def baseline_squeeze_bench(
-    cls: type[BaselineGripper], gap_m: float, speed_m_s: float, fidelity: str, seed: int
+    cls: type[BaselineGripper], gap_m: float, speed_m_s: float, fidelity: str, seed: int, *, face_friction: float = 0.0
 ) -> SqueezeBench:
-    """Baseline ``cls`` on a sensor block ``gap_m`` thick between its pads."""
+    """Baseline ``cls`` on a sensor block ``gap_m`` thick between its pads, its faces
+    frictionless or with friction ``face_friction``.
+    """
     from glbench.sim.baseline import BaselineRig
     from glbench.sim.fixtures import SensorBlock
     from glbench.sim.instruments import ForceSensor, quantise
@@ -136,7 +145,9 @@ def baseline_squeeze_bench(
 
     world = World(settings_for(fidelity), seed=seed, table=False)
     gripper = open_baseline(cls, world, gap_m, "sensor")
-    block = SensorBlock(world, SENSOR_MOUNT, gripper.pad_centre_hand(gap_m), gripper.closing_axis_hand, gap_m)
+    block = SensorBlock(
+        world, SENSOR_MOUNT, gripper.pad_centre_hand(gap_m), gripper.closing_axis_hand, gap_m, friction=face_friction
+    )
     rig = BaselineRig(world, gripper, seed=seed, obj=block.body, actors=[block])
     speed_rpm = gripper.motor_rpm_for_gap_rate(speed_m_s, gap_m + 2.0 * START_CLEARANCE_M)
 

@@ -13,7 +13,11 @@ from glbench.bench.kinds.base import (
     force_out_of_range,
 )
 
-__all__ = ["Squeeze"]
+__all__ = ["SECTIONS", "Squeeze"]
+
+SECTIONS: dict[str, int] = {"cylinder": 0, "square": 4, "hexagon": 6}
+"""The enveloped object's section by name: the graded cylinder (0), or the regular prism
+of that many sides inscribed in it (:func:`glbench.objects.family.prism_section`)."""
 
 
 class Squeeze:
@@ -21,8 +25,10 @@ class Squeeze:
     estimator and controller. GL-Robot: the sensor's centre touches the distal midpoints
     (k3 = L3/2) when θ1 reaches ``theta1_deg``, closing at ``speed_rpm``. A baseline: a
     sensor block ``baseline_gap_m`` thick between the pads, the gap closing at
-    ``baseline_speed_m_s``. The sensor's reading and the estimate are averaged over the
-    last ``average_s`` of a ``settle_s`` grasp. A set force outside the gripper's
+    ``baseline_speed_m_s``. The sensor's faces are frictionless unless ``sensor_friction``
+    says (a real sensor's face has friction; Eq. 34 assumes normal forces). The sensor's
+    reading and the estimate are averaged over the last ``average_s`` of a ``settle_s``
+    grasp. A set force outside the gripper's
     specified range is the named failure ``out_of_range``.
 
     ``grasp = "enveloping"`` is the multi-point version (Fig. 10-D, Table IV): GL-Robot
@@ -30,7 +36,8 @@ class Squeeze:
     closing at ``enveloping_speed_rpm`` from 3° before the switch; the measured force is
     the ground-truth normal force of a finger's phalanges on the cylinder, summed (mean
     of the two fingers) — an ideal instrument: the paper's dynamometer on a cylinder is
-    not modelled. Baselines cannot envelop: no trials.
+    not modelled. ``section`` puts the square or hexagonal prism inscribed in the cylinder
+    in its place (:data:`SECTIONS`; where the cylinder's switch is case 2). Baselines cannot envelop: no trials.
 
     Parameters: :attr:`PARAMS` (``glbench describe squeeze``).
     """
@@ -48,8 +55,12 @@ class Squeeze:
         Param("speed_rpm", "number", "rpm", "GL-Robot's closing speed", 10.0, 600.0, 60.0),
         Param("baseline_gap_m", "numbers", "m", "a baseline's sensor block widths", 0.01, 0.08, [0.04, 0.07]),
         Param("baseline_speed_m_s", "number", "m/s", "a baseline's closing speed (the gap's rate)", 0.005, 0.15, 0.02),
+        Param("sensor_friction", "number", "", "the force sensor's face friction against the pads (0: frictionless, "
+              "as Eq. 34 assumes; parallel grasp only; an object's friction range)", 0.0, 2.0, 0.0),
         Param("enveloping_speed_rpm", "number", "rpm", "GL-Robot's closing speed onto a graded cylinder",
               10.0, 1500.0, 60.0),
+        Param("section", "choice", "", "the graded object's section (enveloping): the cylinder, or the square or "
+              "hexagonal prism inscribed in it", default="cylinder", choices=tuple(SECTIONS)),
         Param("settle_s", "number", "s", "how long each squeeze runs", 0.5, 10.0, 3.0),
         Param("average_s", "number", "s", "the last stretch averaged (shorter than settle_s)", 0.05, 2.0, 0.5),
     )  # fmt: skip
@@ -62,6 +73,21 @@ class Squeeze:
             from glbench.bench.kinds.pullout import family_angles
 
             out["theta1_deg"] = family_angles(task, "theta1_deg", params["theta1_deg"])
+        if out["section"] != "cylinder":
+            from glbench.objects.family import placement
+
+            if out["grasp"] != "enveloping":
+                raise err(task, "section", 'a prism is wrapped: it needs grasp = "enveloping"')
+            corner = [t for t in out["theta1_deg"] if placement(t).case != 2]
+            if corner:
+                raise err(
+                    task,
+                    "theta1_deg",
+                    f"{corner[0]:g}°: its cylinder switches on the proximal phalanx "
+                    "(case 3), off any prism's corner; a prism switches where its cylinder's is case 2",
+                )
+        if out["grasp"] == "enveloping" and out["sensor_friction"] != 0.0:
+            raise err(task, "sensor_friction", "applies to the parallel grasp only (a cylinder's friction is its own)")
         if out["average_s"] >= out["settle_s"]:
             raise err(task, "average_s", f"must be shorter than settle_s ({out['settle_s']:g} s)")
         return out
@@ -93,8 +119,9 @@ class Squeeze:
             return refused
         if params["grasp"] == "enveloping":
             bench = enveloping_bench(
-                point["theta1_deg"], params["enveloping_speed_rpm"], fidelity, seed, gripper=entry.gripper
-            )
+                point["theta1_deg"], params["enveloping_speed_rpm"], fidelity, seed, gripper=entry.gripper,
+                sides=SECTIONS[params["section"]],
+            )  # fmt: skip
         else:
             bench = squeeze_bench(
                 entry.gripper,
@@ -103,6 +130,7 @@ class Squeeze:
                 speed=gripper_spec(entry.gripper).speed(params),
                 fidelity=fidelity,
                 seed=seed,
+                sensor_friction=params["sensor_friction"],
             )
         try:
             estimator = make_estimator(entry, bench.setup, bench.sensor_force_n)
