@@ -482,7 +482,9 @@ def _stderr_lines(text: str) -> list[str]:
 
 
 def test_ctrl_c_ends_a_run_with_one_line_and_the_same_command_resumes(tmp_path):
-    path = _task_file(tmp_path, forces="[60.0, 90.0, 120.0, 150.0]")
+    # eight trials: the run must still be going when the interrupt lands, however slowly
+    # this test is scheduled on a loaded machine after it sees the first line
+    path = _task_file(tmp_path, forces="[60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0, 165.0]")
     out = tmp_path / "run"
     cmd = [sys.executable, "-m", "glbench", "run", str(path), "--workers", "2", "--entries", GL[0], "--out", str(out)]
     # Ctrl-C reaches the terminal's whole process group: the runner and its workers
@@ -498,8 +500,8 @@ def test_ctrl_c_ends_a_run_with_one_line_and_the_same_command_resumes(tmp_path):
     lines = _stderr_lines(err.replace("\r", "\n"))
     # the progress bar's lines and the finished trials' lines aside
     message = [line for line in lines if not line.startswith(("[", "  "))]
-    assert message == [f"glbench: interrupted: {kept} of 4 trials are kept in {log}; the same command resumes the run"]
+    assert message == [f"glbench: interrupted: {kept} of 8 trials are kept in {log}; the same command resumes the run"]
     assert "Traceback" not in err and "KeyboardInterrupt" not in err
-    assert 1 <= kept < 4 and not (out / "report.json").exists()
+    assert 1 <= kept < 8 and not (out / "report.json").exists()
     subprocess.run(cmd, check=True, capture_output=True, timeout=300)
-    assert len(load_report(out / "report.json")["trials"]) == 4
+    assert len(load_report(out / "report.json")["trials"]) == 8
