@@ -257,8 +257,8 @@ def model_file(tiny_set, tmp_path_factory):
 def test_a_case_2_switch_is_believed_once_the_distal_turns_in_and_a_pinch_never_is():
     """At a graded cylinder's switch and at a block pinch of the same width the geometry
     is the same (the set-up's width spans the upright intermediate pads): the wrap turns
-    the distal in past TURN_IN_RAD before it reaches the cylinder; the pinch, where the
-    crank stops, leaves it on its stop."""
+    the distal in past TURN_IN_RAD, with half of it again to spare, before it reaches the
+    cylinder; the pinch, where the crank stops, leaves it on its stop."""
     from glbench.mechanism.closing import Circle, close_on
     from glbench.mechanism.kinematics import crank_angle
     from glbench.objects.family import placement
@@ -273,7 +273,7 @@ def test_a_case_2_switch_is_believed_once_the_distal_turns_in_and_a_pinch_never_
         assert enveloping.distal_angle_rad(at_switch) == pytest.approx(0.0, abs=1e-6)  # the pinch: stalled here
         wrap = close_on(P, Circle(0.0, where.center_height_m, where.radius_m))
         turned = enveloping.distal_angle_rad(wrap.theta_a_rad)  # the table: 64 crank angles
-        assert 3.0 * TURN_IN_RAD < turned == pytest.approx(wrap.theta_rad[2], abs=math.radians(0.2))
+        assert 1.5 * TURN_IN_RAD < turned == pytest.approx(wrap.theta_rad[2], abs=math.radians(0.2))
 
 
 def test_the_model_file_round_trips(model_file):

@@ -76,18 +76,34 @@ FORCE_FEEDBACK_TOLERANCE = 0.05
 (measured: within 2.1 % at θ1 = 45° and 55°, 50–200 N)."""
 
 
+class _Modes:
+    """An estimator that notes the modes it says."""
+
+    def __init__(self, inner):
+        self.inner, self.modes = inner, set()
+
+    def __getattr__(self, name):
+        return getattr(self.inner, name)
+
+    def update(self, reading):
+        estimate = self.inner.update(reading)
+        self.modes.add(estimate.mode)
+        return estimate
+
+
 @pytest.mark.parametrize("theta1_deg", [45.0, 55.0])
 @pytest.mark.parametrize("set_force_n", [50.0, 125.0, 200.0])
 def test_force_feedback_on_ms_lstm_lands_on_the_set_force(theta1_deg, set_force_n):
     entry = parse_entry("gl-robot/ms-lstm/force-feedback")
     bench = squeeze_bench("gl-robot", theta1_deg=theta1_deg, gap_m=None, speed=60.0, fidelity="transmission", seed=3)
-    estimator = make_estimator(entry, bench.setup, bench.sensor_force_n)
+    estimator = _Modes(make_estimator(entry, bench.setup, bench.sensor_force_n))
     controller = make_controller(entry, estimator, set_force_n, 60.0)
     try:
         result = run_squeeze(bench, estimator, controller, settle_s=3.0, average_s=0.5)
     finally:
         bench.rig.world.close()
     assert result.measured_force_n == pytest.approx(set_force_n, rel=FORCE_FEEDBACK_TOLERANCE)
+    assert estimator.modes == {"parallel"}  # a pinch: never read as a switch, however hard
 
 
 WRAP_TOLERANCE = 0.05

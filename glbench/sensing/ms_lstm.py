@@ -119,13 +119,15 @@ MIN_ARM_FRACTION = 0.1
 """A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
 Eq. 34 singular, the paper's k1·k2·k3 ≠ 0); a distal contact arm is kept above a tenth
 of L3 for the same reason."""
-TURN_IN_RAD = math.radians(3.0)
-"""A case-2 switch is believed once the distal has turned in by 3° (θ3 from the encoder
+TURN_IN_RAD = math.radians(6.0)
+"""A case-2 switch is believed once the distal has turned in by 6° (θ3 from the encoder
 with θ1 and θ2 locked at the compensated switch angle): the intermediate-first wrap
-turns it in by 11°–16° before it reaches the graded cylinders, while a block pinched
-between the distal pads — as wide as it spans the intermediate pads, the same geometry
-at the contact — holds the distal on its stop and stalls the motor. (The crank still
-creeps under a 175–200 N pinch: the CHANGELOG gives how many pinches read past it.)"""
+turns it in by 11°–16° before it reaches the graded cylinders (33° and 48° for their
+inscribed hexagons and squares), while a block pinched between the distal pads — as
+wide as it spans the intermediate pads, the same geometry at the contact — holds the
+distal on its stop and stalls the motor. The drive train gives under a pinch, and the
+crank's creep reads as up to 3.7° of θ3 at 200 N (measured: the CHANGELOG gives the
+figures); in proportion to the force, about 5.6° at the 300 N the current ceiling allows."""
 CASE2_RADIUS_TOLERANCE_M = 0.002
 """A switch is case 2 (the intermediate met the object first) where the set-up's radius
 is within 2 mm of the one that spans the upright intermediate pads at the switch angle
