@@ -171,12 +171,12 @@ class World:
         """
         if not (isinstance(sides, int) and sides >= 3):
             raise ParameterError("sides", f"a prism needs an integer >= 3 sides, got {sides!r}")
-        if not (circumradius_m > 0.0 and length_m > 2.0 * PRISM_COLLISION_MARGIN_M):
-            raise ParameterError("circumradius_m", "prism radius and length must be > 0")
         m = PRISM_COLLISION_MARGIN_M
+        if not length_m > 2.0 * m:
+            raise ParameterError("length_m", f"a prism must be longer than twice its {m * 1e3:g} mm collision margin")
         r = circumradius_m - m / math.cos(math.pi / sides)  # each face moved in by the margin
-        if r <= 0.0:
-            raise ParameterError("circumradius_m", f"a prism narrower than its {m * 1e3:g} mm collision margin")
+        if not r > 0.0:
+            raise ParameterError("circumradius_m", f"a prism must be wider than its {m * 1e3:g} mm collision margin")
         half = 0.5 * length_m - m
         angles = [2.0 * math.pi * k / sides for k in range(sides)]
         vertices = [[r * math.cos(a), r * math.sin(a), z] for a in angles for z in (-half, half)]

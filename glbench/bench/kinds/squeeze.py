@@ -28,8 +28,8 @@ class Squeeze:
     ``baseline_speed_m_s``. The sensor's faces are frictionless unless ``sensor_friction``
     says (a real sensor's face has friction; Eq. 34 assumes normal forces). The sensor's
     reading and the estimate are averaged over the last ``average_s`` of a ``settle_s``
-    grasp. A set force outside the gripper's
-    specified range is the named failure ``out_of_range``.
+    grasp. A set force outside the gripper's specified range is the named failure
+    ``out_of_range``.
 
     ``grasp = "enveloping"`` is the multi-point version (Fig. 10-D, Table IV): GL-Robot
     wraps the graded cylinder that switches at ``theta1_deg``, mounted on its fixture,
@@ -37,7 +37,8 @@ class Squeeze:
     the ground-truth normal force of a finger's phalanges on the cylinder, summed (mean
     of the two fingers) — an ideal instrument: the paper's dynamometer on a cylinder is
     not modelled. ``section`` puts the square or hexagonal prism inscribed in the cylinder
-    in its place (:data:`SECTIONS`; where the cylinder's switch is case 2). Baselines cannot envelop: no trials.
+    in its place (:data:`SECTIONS`; where the cylinder's switch is case 2). Baselines
+    cannot envelop: no trials.
 
     Parameters: :attr:`PARAMS` (``glbench describe squeeze``).
     """
