@@ -108,11 +108,30 @@ def test_the_drive_check_ends_a_trial_whose_nut_carries_more_while_the_motor_dri
             check.update((1.0 + 1.5 * DRIVE_FORCE_TOLERANCE) * driver.push_capacity_n(2.0))
 
 
-def test_the_drive_check_lets_a_self_locked_screw_hold_any_load():
+def test_a_self_locked_screw_holds_loads_past_the_drive_up_to_the_structures_limit():
     driver, check = _check()
     driver.speed = 0.0
+    # the structure carries what its drive pushes at the driver's 30 A: 3.6 N·m through
+    # the screw, p/2π + r·(tan(λ + ρ') − tan λ) per newton
+    assert check.structural_limit_n == pytest.approx(driver.push_capacity_n(30.0))
+    assert check.structural_limit_n > 10.0 * driver.push_capacity_n(2.0)
     for _ in range(200):
         check.update(5.0 * driver.push_capacity_n(2.0))
+        check.update(0.99 * check.structural_limit_n)
+    with pytest.raises(InvalidSimulation, match="locked_load"):
+        for _ in range(200):
+            check.update(1.02 * check.structural_limit_n)
+
+
+def test_the_locked_window_starts_again_when_the_motor_drives():
+    driver, check = _check()
+    for _ in range(5):  # at rest, then driving, each for less than a window at a time
+        driver.speed = 0.0
+        for _ in range(check.window - 2):
+            check.update(1.5 * check.structural_limit_n)
+        driver.speed = 3.0
+        check.update(0.0)  # the step the rotor starts in is the rest's last
+        check.update(0.0)
 
 
 def test_a_trial_whose_drive_cannot_feel_its_load_is_invalid(monkeypatch):
@@ -131,6 +150,29 @@ def test_a_trial_whose_drive_cannot_feel_its_load_is_invalid(monkeypatch):
     outcome = kind.run(params, point, 0, "linkage", entry)
     assert outcome.outcome == "invalid_simulation"
     assert "drive_force" in str(outcome.figures["detail"])
+
+
+def test_a_trial_whose_locked_screw_carries_more_than_the_structure_is_invalid(monkeypatch):
+    """The same squeeze with the structure's limit put at 50 N: once the close stalls on
+    the sensor, the self-locked nut carries its grip's several hundred newtons past it,
+    and the trial ends as ``invalid_simulation`` naming the locked load."""
+    from glbench.bench.entries import parse_entry
+    from glbench.bench.kinds import KINDS
+
+    real_init = DriveForceCheck.__init__
+
+    def weak(self, *args, **kwargs):
+        real_init(self, *args, **kwargs)
+        self.structural_limit_n = 50.0
+
+    monkeypatch.setattr(DriveForceCheck, "__init__", weak)
+    kind = KINDS["squeeze"]
+    params = kind.validate("t", {"theta1_deg": [50.0], "set_force_n": [100.0], "settle_s": 2.0, "average_s": 0.3})
+    entry = parse_entry("gl-robot/model/current-limit")
+    (point,) = kind.points(params, entry)
+    outcome = kind.run(params, point, 0, "transmission", entry)
+    assert outcome.outcome == "invalid_simulation"
+    assert "locked_load" in str(outcome.figures["detail"])
 
 
 def _max_normal(fidelity: str, theta1_deg: float) -> float:

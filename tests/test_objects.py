@@ -188,7 +188,9 @@ def _good() -> dict:
         (lambda d: d["parts"][0].update(size_m=[0.05, -0.05, 0.05]), "parts[0].size_m"),
         (lambda d: d["grasps"][0].update(mode="pinch"), "grasps[0].mode"),
         (lambda d: d.pop("grasps"), "grasps"),
-        (lambda d: d.update(fragile={"crush_force_n": 5.0, "source": "s", "stiffness_n_per_m": -1.0}),
+        (lambda d: d.update(compression={"stiffness_n_per_m": -1.0, "source": "s"}), "compression.stiffness_n_per_m"),
+        (lambda d: d.update(compression={"stiffness_n_per_m": 1.0e4}), "compression.source"),
+        (lambda d: d.update(fragile={"crush_force_n": 5.0, "source": "s", "stiffness_n_per_m": 1.0e4}),
          "fragile.stiffness_n_per_m"),
         (lambda d: d["grasps"][0].update(tilt_deg=50.0), "grasps[0].tilt_deg"),
         (lambda d: d["parts"].__setitem__(0, {"kind": "saddle", "length_m": 0.06, "width_m": 0.04,
@@ -309,7 +311,7 @@ def test_a_tilted_grasp_closes_along_its_tilted_line(monkeypatch):
 
 def test_a_fragile_shell_gets_its_stiffness_as_contact_stiffness():
     spec = OBJECTS.spec("egg")
-    assert spec.fragile is not None and spec.fragile.stiffness_n_per_m == pytest.approx(1.3e5)
+    assert spec.compression is not None and spec.compression.stiffness_n_per_m == pytest.approx(1.3e5)
     world = World(settings_for("transmission"))
     try:
         obj = load_object(world, OBJECTS, "egg")

@@ -78,6 +78,17 @@ def test_the_crisp_is_held_on_the_fall_of_the_closing_current():
     assert run_pick("crisp", controller="current-limit", hold_s=0.0).outcome == "crushed"
 
 
+def test_the_foam_brick_gives_between_locked_fingers_instead_of_wedging_them():
+    """A rigid 28 g brick that pitched 3° between the self-locked pads grew 2.5 mm wider
+    across them, and the solver pushed the grip to 2 kN at 0.35 A until the brick left
+    the scene. The foam gives (11 N/mm between the pads): the grip stays what the close
+    made, the current floor's ~80 N."""
+    assert OBJECTS.spec("foam_brick").compression is not None
+    r = run_pick("foam_brick", controller="current-limit")
+    assert r.outcome == "lifted", r
+    assert r.peak_squeeze_n < 120.0
+
+
 def test_an_object_the_arm_cannot_carry_is_refused_before_it_moves():
     """30 kg at the tcp pointing down: the UR5's elbow (150 N·m) and wrist 1 (28 N·m)
     are over their limits wherever it stands, if the grasp may not be tilted."""

@@ -31,6 +31,7 @@ __all__ = [
     "SPEC_NAME",
     "URDF_COLLISION_MARGIN_M",
     "CompliantSpec",
+    "CompressionSpec",
     "FragileSpec",
     "GraspSpec",
     "ModeSwitchSpec",
@@ -193,19 +194,28 @@ class FragileSpec:
     """The break criterion: the object is crushed when the gripper's squeeze force —
     the larger of the two fingers' total normal forces on it, the load between a
     compression tester's plates — exceeds ``crush_force_n`` [N]; ``source`` says where
-    the figure comes from.
-
-    ``stiffness_n_per_m``, if given, is the object's stiffness between two flat plates
-    (the slope of a compression test's force–deflection curve) [N/m]: the simulation
-    gives each of its contacts twice that stiffness, so that the two pads' contacts in
-    series squeeze it as the plates do (:func:`glbench.sim.objects.load_object`).
-    Without it the object is as rigid as the solver makes it, and an impact at closing
-    speed loads it far beyond what its shell would.
+    the figure comes from. A shell's stiffness is its :class:`CompressionSpec`: without
+    one it is as rigid as the solver makes it, and an impact at closing speed loads it
+    far beyond what its shell would.
     """
 
     crush_force_n: float
     source: str
-    stiffness_n_per_m: float | None = None
+
+
+@dataclass(frozen=True)
+class CompressionSpec:
+    """An object that gives under a squeeze (a shell, a foam): its stiffness between two
+    flat plates, the slope of a compression test's force–deflection curve [N/m], and
+    where the figure comes from. The simulation gives each of its contacts twice that
+    stiffness, so that the two pads' contacts in series squeeze it as the plates do
+    (:func:`glbench.sim.objects.load_object`). Without it an object is as rigid as the
+    solver makes it: a rigid block that turns between locked fingers wedges them apart
+    with whatever force the solver finds.
+    """
+
+    stiffness_n_per_m: float
+    source: str
 
 
 @dataclass(frozen=True)
@@ -265,6 +275,7 @@ class ObjectSpec:
         grasps: canonical grasps.
         color_rgba: display colour.
         fragile: the break criterion, if fragile.
+        compression: the stiffness between two plates, if it gives under a squeeze.
         compliant: the force–deflection law, if compliant.
         folder: the folder the spec was read from.
         notes: free text (what the shape simplifies).
@@ -287,6 +298,7 @@ class ObjectSpec:
     color_rgba: tuple[float, float, float, float] = (0.7, 0.7, 0.7, 1.0)
     rolling_friction: float = 0.0
     fragile: FragileSpec | None = None
+    compression: CompressionSpec | None = None
     compliant: CompliantSpec | None = None
     mode_switch: ModeSwitchSpec | None = None
     folder: Path | None = field(default=None, compare=False)
@@ -483,8 +495,13 @@ def parse_spec(name: str, data: Mapping[str, Any], folder: Path | None = None) -
     fragile = None
     if r.has("fragile"):
         f = _Reader(name, r.table("fragile"), "fragile.")
-        stiffness = f.number("stiffness_n_per_m", lo=0.0, open_lo=True, hi=1e9) if f.has("stiffness_n_per_m") else None
-        fragile = FragileSpec(f.number("crush_force_n", lo=0.0, open_lo=True, hi=1e4), f.text("source"), stiffness)
+        if f.has("stiffness_n_per_m"):  # a shell's stiffness is its compression's, as any object's
+            raise f.fail("stiffness_n_per_m", "is stated in the [compression] table (stiffness_n_per_m, source)")
+        fragile = FragileSpec(f.number("crush_force_n", lo=0.0, open_lo=True, hi=1e4), f.text("source"))
+    compression = None
+    if r.has("compression"):
+        k = _Reader(name, r.table("compression"), "compression.")
+        compression = CompressionSpec(k.number("stiffness_n_per_m", lo=0.0, open_lo=True, hi=1e9), k.text("source"))
     compliant = None
     if r.has("compliant"):
         c = _Reader(name, r.table("compliant"), "compliant.")
@@ -523,6 +540,7 @@ def parse_spec(name: str, data: Mapping[str, Any], folder: Path | None = None) -
         color_rgba=color,  # type: ignore[arg-type]
         rolling_friction=r.number("rolling_friction", lo=0.0, hi=0.01, default=0.0),
         fragile=fragile,
+        compression=compression,
         compliant=compliant,
         mode_switch=mode_switch,
         folder=folder,

@@ -140,7 +140,7 @@ def load_object(
         physicsClientId=c,
     )
     links = (-1, *range(pb.getNumJoints(body, physicsClientId=c)))
-    shell = spec.fragile.stiffness_n_per_m if spec.fragile is not None else None
+    stiffness = spec.compression.stiffness_n_per_m if spec.compression is not None else None
     for link in links:
         pb.changeDynamics(
             body,
@@ -154,10 +154,10 @@ def load_object(
         pb.changeDynamics(body, link, linearDamping=0.0, angularDamping=0.0, physicsClientId=c)
         if spec.collision_margin_m != URDF_COLLISION_MARGIN_M:  # the hulls were written shrunk by it
             pb.changeDynamics(body, link, collisionMargin=spec.collision_margin_m, physicsClientId=c)
-        if shell is not None:
+        if stiffness is not None:
             # two contacts in series (one per pad) make the plate-to-plate stiffness; each
             # critically damped for the object's mass on it: c = 2·sqrt(k·m)
-            k = 2.0 * shell
+            k = 2.0 * stiffness
             pb.changeDynamics(
                 body, link, contactStiffness=k, contactDamping=2.0 * math.sqrt(k * spec.mass_kg), physicsClientId=c
             )

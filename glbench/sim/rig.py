@@ -4,8 +4,9 @@ together at the control rate (DESIGN §3).
 Each :meth:`GripperRig.tick`: the driver advances against the nut force the physics
 measured, the nut follows the motor shaft, the springs act, the world steps; a nut that
 carries more than the motor can push while it drives ends the trial
-(:class:`DriveForceCheck`). What a controller sees comes from :meth:`GripperRig.read`
-only.
+(:class:`DriveForceCheck`), and so does a self-locked screw loaded past what the
+gripper's structure is built to carry. What a controller sees comes from
+:meth:`GripperRig.read` only.
 """
 
 from __future__ import annotations
@@ -53,10 +54,14 @@ class DriveForceCheck:
     :data:`DRIVE_FORCE_WINDOW_S` window — the mean of the physics' nut force over the
     window is at most (1 + :data:`DRIVE_FORCE_TOLERANCE`) × what the screw can transmit
     at the drive's current limit, the rotor's slowing over the window included
-    (:meth:`MotorDriver.push_capacity_n`). A self-locked screw (the rotor at rest) holds
-    any load: it is not checked. A motor that drives on into a contact it has not felt,
-    or a solver that drops a contact and lets it turn on, pushes the grip past what the
-    drive could make: that trial is invalid.
+    (:meth:`MotorDriver.push_capacity_n`). A motor that drives on into a contact it has
+    not felt, or a solver that drops a contact and lets it turn on, pushes the grip past
+    what the drive could make: that trial is invalid.
+
+    A self-locked screw (the rotor at rest) carries external load beyond what the motor
+    pushes — an enveloped object pulled radially loads the structure, not the drive — up
+    to :attr:`structural_limit_n`: the mean nut force over a whole window at rest may not
+    exceed it.
 
     Args:
         driver: the motor driver (its plant's state is read, never its readings).
@@ -75,6 +80,15 @@ class DriveForceCheck:
         self._sum_n = 0.0
         self._speed_at_start: deque[float] = deque()  # the rotor's speed before each step
         self._speed = 0.0
+        self._locked: deque[float] = deque()  # the nut's forces while the rotor stands
+        self._locked_sum_n = 0.0
+        self.structural_limit_n = driver.push_capacity_n(driver.motor.max_current_a)
+        """What the screw, the nut and the linkage carry locked [N]: the push of their own
+        drive at the driver's absolute current limit (the motor's 3.6 N·m peak), which a
+        stall onto a rigid object puts on them. A gripper is built to survive its own
+        actuator; nothing states that GL-Robot carries more. The paper's heaviest loads,
+        the 250–350 N radial pulls on an enveloping grasp (section IV-A-1-b), stay well
+        inside it."""
 
     def update(self, nut_force_n: float) -> None:
         """Take the last step's nut force [N] (the physics'), with the rotor's motion in
@@ -89,7 +103,10 @@ class DriveForceCheck:
             self._forces.clear()
             self._speed_at_start.clear()
             self._sum_n = 0.0
+            self._check_locked(nut_force_n)
             return
+        self._locked.clear()
+        self._locked_sum_n = 0.0
         self._forces.append(nut_force_n)
         self._speed_at_start.append(before)
         self._sum_n += nut_force_n
@@ -114,6 +131,22 @@ class DriveForceCheck:
                 f"{DRIVE_FORCE_WINDOW_S * 1e3:.0f} ms to t = {self.driver.read().t:.3f} s; "
                 f"the screw can transmit {capacity:.0f} N at {limit:.2f} A "
                 f"(tolerance {DRIVE_FORCE_TOLERANCE:.0%})",
+            )
+
+    def _check_locked(self, nut_force_n: float) -> None:
+        self._locked.append(nut_force_n)
+        self._locked_sum_n += nut_force_n
+        if len(self._locked) > self.window:
+            self._locked_sum_n -= self._locked.popleft()
+        if len(self._locked) < self.window:
+            return
+        mean_force = self._locked_sum_n / self.window
+        if mean_force > self.structural_limit_n:
+            raise InvalidSimulation(
+                "locked_load",
+                f"the self-locked nut carried {mean_force:.0f} N over {DRIVE_FORCE_WINDOW_S * 1e3:.0f} ms to "
+                f"t = {self.driver.read().t:.3f} s; the gripper's structure carries {self.structural_limit_n:.0f} N "
+                f"(its drive's push at {self.driver.motor.max_current_a:.0f} A)",
             )
 
 
