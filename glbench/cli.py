@@ -140,13 +140,10 @@ def _cmd_objects(args: argparse.Namespace) -> int:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from glbench.demo import run_demo
-    from glbench.errors import ParameterError
+    from glbench.demo import check_demo_options, run_demo
 
-    for name in ("speed_rpm", "current_limit_a", "hold_s", "close_limit_s"):
-        value = getattr(args, name)
-        if not value > 0.0:
-            raise ParameterError(f"--{name.replace('_', '-')}", f"must be > 0, got {value}")
+    options = ("arm", "speed_rpm", "current_limit_a", "hold_s", "close_limit_s", "seed", "fidelity")
+    check_demo_options(lambda field: f"--{field.replace('_', '-')}", **{o: getattr(args, o) for o in options})
     _output("--video", args.video)  # its format is checked by run_demo, before any work
     r = run_demo(
         arm=args.arm,
@@ -491,6 +488,8 @@ def _cmd_describe(args: argparse.Namespace) -> int:
         try:
             task = load_task(args.name)
         except GLBenchError:
+            if args.name.endswith(".toml"):  # a spec file: what is wrong with it is the error
+                raise
             raise ParameterError(
                 "name", f"{args.name!r} is neither a task kind (`glbench list kinds`) nor a task (`glbench list tasks`)"
             ) from None

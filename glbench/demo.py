@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -21,7 +22,7 @@ from glbench.errors import ParameterError
 from glbench.mechanism import DEFAULT_PARAMS
 from glbench.mechanism.params import GraspMode
 
-__all__ = ["CLOSE_LIMIT_S", "CloseStop", "DemoResult", "run_demo"]
+__all__ = ["CLOSE_LIMIT_S", "MAX_PHASE_S", "CloseStop", "DemoResult", "check_demo_options", "run_demo"]
 
 CloseStop = Literal["stalled", "time_limit"]
 """Why the close ended: the driver stalled at its current limit, or the time limit passed."""
@@ -34,6 +35,9 @@ STALL_CURRENT_SHARE = 0.9
 """... with the current at 90 % of its limit or more ..."""
 STALL_S = 0.1
 """... for 0.1 s (100 control periods): a squeeze, not a current spike."""
+MAX_PHASE_S = 600.0
+"""The longest close or hold the demo takes [s]: ten minutes of simulated time, about
+half an hour of this machine's."""
 CYLINDER_FRICTION = 0.8
 """The demo cylinder's friction against the pads (designed: the top of rubber on hard
 plastic's 0.4–0.8); its set-up states it to the estimator."""
@@ -90,6 +94,10 @@ def run_demo(
 
     from glbench.trials.film import VIDEO_SUFFIXES, filming
 
+    check_demo_options(
+        arm=arm, speed_rpm=speed_rpm, current_limit_a=current_limit_a, hold_s=hold_s, close_limit_s=close_limit_s,
+        seed=seed, fidelity=fidelity, radius_m=radius_m, height_m=height_m, mass_kg=mass_kg, lift_m=lift_m,
+    )  # fmt: skip
     if video is not None and Path(video).suffix.lower() not in VIDEO_SUFFIXES:
         raise ParameterError("--video", f"must end in {' or '.join(VIDEO_SUFFIXES)}, got {str(video)!r}")
     latest: list[float] = []
@@ -100,6 +108,41 @@ def run_demo(
         return result
     path = film.write(Path(video))  # type: ignore[arg-type]
     return dataclasses.replace(result, video=path, frames=len(film.frames))
+
+
+def check_demo_options(name: Callable[[str], str] = lambda field: field, **values: object) -> None:
+    """Refuse a demo option out of its range before anything is built, naming it as
+    ``name`` spells it (the CLI's ``--speed-rpm`` for ``speed_rpm``).
+
+    Raises:
+        ParameterError: naming the option and its range.
+    """
+    from glbench.driver.motor import DEFAULT_MOTOR
+    from glbench.robots.arms import ARMS
+    from glbench.sim.settings import FIDELITIES
+
+    ranges = {
+        "speed_rpm": (DEFAULT_MOTOR.max_speed_rpm, "rpm, the driver's fastest"),
+        "current_limit_a": (DEFAULT_MOTOR.max_current_a, "A, the driver's absolute limit"),
+        "hold_s": (MAX_PHASE_S, "s"),
+        "close_limit_s": (MAX_PHASE_S, "s"),
+        "radius_m": (0.2, "m"),
+        "height_m": (0.5, "m"),
+        "mass_kg": (5.0, "kg"),
+        "lift_m": (0.5, "m"),
+    }
+    for field, value in values.items():
+        if field in ranges:
+            hi, unit = ranges[field]
+            if isinstance(value, bool) or not isinstance(value, int | float) or not 0.0 < value <= hi:
+                raise ParameterError(name(field), f"must lie in (0, {hi:g}] {unit}, got {value!r}")
+    seed = values.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ParameterError(name("seed"), f"must be an integer >= 0, got {seed!r}")
+    ARMS.get(str(values.get("arm", "ur5")), name("arm"))  # refuses an unknown arm, listing the known
+    fidelity = values.get("fidelity", "linkage")
+    if fidelity not in FIDELITIES:
+        raise ParameterError(name("fidelity"), f"must be one of {', '.join(FIDELITIES)}, got {fidelity!r}")
 
 
 def _pick(

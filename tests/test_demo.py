@@ -4,6 +4,7 @@ import pytest
 
 from glbench.cli import main
 from glbench.demo import run_demo
+from glbench.errors import ParameterError
 
 
 @pytest.mark.parametrize("fidelity", ["linkage"])  # transmission: tests/test_film.py films the same pick
@@ -16,11 +17,38 @@ def test_pick_and_lift_holds_the_cylinder(fidelity):
     assert r.current_free_mean_a < 1.0 < r.current_hold_mean_a
 
 
-def test_demo_rejects_bad_input(capsys):
-    assert main(["demo", "--speed-rpm", "-5"]) == 2
-    assert "--speed-rpm" in capsys.readouterr().err
-    assert main(["demo", "--arm", "scara"]) == 2
-    assert "unknown arm" in capsys.readouterr().err
+@pytest.mark.parametrize(
+    ("argv", "option"),
+    [
+        (["--speed-rpm", "-5"], "--speed-rpm"),
+        (["--speed-rpm", "1e9"], "--speed-rpm"),  # past the driver's 3000 rpm
+        (["--speed-rpm", "nan"], "--speed-rpm"),
+        (["--current-limit-a", "0"], "--current-limit-a"),
+        (["--current-limit-a", "100"], "--current-limit-a"),  # past the driver's 30 A
+        (["--hold-s", "inf"], "--hold-s"),
+        (["--hold-s", "-1"], "--hold-s"),
+        (["--close-limit-s", "1e6"], "--close-limit-s"),
+        (["--arm", "scara"], "--arm"),
+        (["--video", "pick.avi"], "--video"),
+    ],
+)
+def test_demo_refuses_every_bad_option_before_it_builds_a_world(argv, option, capsys, monkeypatch):
+    def no_world(*args, **kwargs):
+        raise AssertionError("a world was built for a refused option")
+
+    monkeypatch.setattr("glbench.sim.world.World.__init__", no_world)
+    assert main(["demo", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and option in err
+
+
+def test_the_demo_api_refuses_what_the_cli_does():
+    with pytest.raises(ParameterError, match="current_limit_a"):
+        run_demo(current_limit_a=31.0)
+    with pytest.raises(ParameterError, match="seed"):
+        run_demo(seed=-1)
+    with pytest.raises(ParameterError, match="radius_m"):
+        run_demo(radius_m=0.0)
 
 
 @pytest.mark.slow

@@ -102,3 +102,11 @@ def test_bad_commands_name_the_field(kwargs, field):
 def test_current_above_the_drivers_limit_is_refused():
     with pytest.raises(ParameterError, match="current_limit_a"):
         MotorDriver(P).apply(DriverCommand(60.0, 50.0))
+
+
+def test_a_speed_above_the_drivers_limit_is_refused_either_way():
+    driver = MotorDriver(P)
+    driver.apply(DriverCommand(3000.0, 4.0))  # the fastest it takes
+    for speed in (3000.5, -3001.0):
+        with pytest.raises(ParameterError, match="speed_rpm"):
+            driver.apply(DriverCommand(speed, 4.0))

@@ -63,6 +63,11 @@ class MotorParams:
     """Bearing and seal dry friction (under 1 % of the nominal torque)."""
     max_current_a: float = 30.0
     """Driver's absolute current limit: the 3.6 N·m peak torque (GLRobotParams)."""
+    max_speed_rpm: float = 3000.0
+    """The fastest speed set-point the driver takes. A brushless motor's back-EMF constant
+    equals its torque constant in SI units (0.12 V·s/rad): on a 48 V supply it runs
+    unloaded at 48 / 0.12 = 400 rad/s = 3,820 rpm, and the driver keeps its set-points a
+    margin below that, at 3,000 rpm (designed; a 60 mm-frame servo's rated speed)."""
     current_time_constant_s: float = 2.0e-4
     """Current loop closed-loop time constant (≈ 800 Hz bandwidth)."""
     velocity_kp_a_per_rad_s: float = 0.083
@@ -82,6 +87,7 @@ class MotorParams:
             "torque_constant_nm_per_a",
             "rotor_inertia_kg_m2",
             "max_current_a",
+            "max_speed_rpm",
             "current_time_constant_s",
             "velocity_filter_s",
         ):
@@ -176,6 +182,10 @@ class MotorDriver:
         if command.current_limit_a > self.motor.max_current_a:
             raise ParameterError(
                 "current_limit_a", f"{command.current_limit_a} A exceeds the driver's {self.motor.max_current_a} A"
+            )
+        if abs(command.speed_rpm) > self.motor.max_speed_rpm:
+            raise ParameterError(
+                "speed_rpm", f"{command.speed_rpm} rpm exceeds the driver's {self.motor.max_speed_rpm:g} rpm"
             )
         self._command = command
 

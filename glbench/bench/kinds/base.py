@@ -209,7 +209,7 @@ class Param:
                 raise err(task, self.name, f"must be one of {quoted}, got {value!r}")
             return value
         if self.type == "choices":
-            if not isinstance(value, list) or not value or not set(value) <= set(allowed):
+            if not isinstance(value, list) or not value or not all(isinstance(v, str) and v in allowed for v in value):
                 raise err(task, self.name, f"must be a non-empty list of {quoted}, got {value!r}")
             return list(value)
         if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
