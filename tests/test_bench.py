@@ -186,12 +186,14 @@ def test_a_trial_that_raises_is_recorded_and_the_run_goes_on(tmp_path, monkeypat
 def test_a_trial_with_a_figure_that_is_not_finite_is_an_invalid_simulation(tmp_path, monkeypatch):
     from glbench.bench.kinds.base import TrialOutcome
 
-    task = load_task(str(_task_file(tmp_path)))
+    task = load_task(str(_task_file(tmp_path, forces="[60.0, 120.0, 180.0]")))
 
     def broken(params, point, seed, fidelity, entry):
         figures = {"set_force_n": point["set_force_n"], "measured_force_n": 50.0}
         if point["set_force_n"] == 60.0:
             figures["measured_force_n"], figures["estimated_force_n"] = float("nan"), float("inf")
+        if point["set_force_n"] == 120.0:
+            figures["estimated_force_n"] = 1.0e12  # a force no hand makes
         return TrialOutcome("success", figures)
 
     monkeypatch.setattr(KINDS["squeeze"], "run", broken)
@@ -203,7 +205,13 @@ def test_a_trial_with_a_figure_that_is_not_finite_is_an_invalid_simulation(tmp_p
         "measured_force_n = nan" in bad["figures"]["detail"] and "estimated_force_n = inf" in bad["figures"]["detail"]
     )
     assert set(bad["figures"]) == {"set_force_n", "detail"}
-    assert by_force[120.0]["outcome"] == "success" and by_force[120.0]["figures"]["measured_force_n"] == 50.0
+    forged = by_force[120.0]
+    assert (
+        forged["outcome"] == "invalid_simulation"
+        and "estimated_force_n = 1000000000000.0" in forged["figures"]["detail"]
+    )
+    assert forged["figures"]["measured_force_n"] == 50.0
+    assert by_force[180.0]["outcome"] == "success" and by_force[180.0]["figures"]["measured_force_n"] == 50.0
     assert "NaN" not in (tmp_path / "r" / LOG_NAME).read_text()  # the log stays JSON
 
 
@@ -414,6 +422,8 @@ def _forged(good: str, **changes) -> str:
     for key, value in changes.items():
         if key == "figure":
             record["figures"][next(iter(record["figures"]))] = value
+        elif key == "force":
+            record["figures"]["measured_force_n"] = value
         else:
             record[key] = value
     return json.dumps(record, allow_nan=True) + "\n"
@@ -430,6 +440,7 @@ def _forged(good: str, **changes) -> str:
         (lambda good, other: [_forged(good, task_version=9)], "task_version differ"),
         (lambda good, other: [good, good], "already logged at line 1"),
         (lambda good, other: [_forged(good, figure=float("nan"))], "is not finite"),
+        (lambda good, other: [_forged(good, force=1.0e12)], "measured_force_n = 1000000000000.0 is not finite or past"),
     ],
 )
 def test_a_resumed_log_holds_only_trials_of_this_run(logged_run, tmp_path, capsys, lines, message):

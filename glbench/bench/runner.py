@@ -30,7 +30,7 @@ from glbench.bench.backends import Backend, BackendOptions, backend
 from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import SuiteSpec
-from glbench.bench.trial import COST, TRACE_KEY, VIDEO_KEY, Trial, non_finite, run_trial, trial_cost
+from glbench.bench.trial import COST, MAX_FORCE_N, TRACE_KEY, VIDEO_KEY, Trial, run_trial, trial_cost, unphysical
 from glbench.errors import GLBenchError, ParameterError
 from glbench.io import dumps_json, write_atomic
 
@@ -149,7 +149,7 @@ def _read_log(path: Path) -> list[tuple[int, Any]]:
 def _checked_log(path: Path, trials: list[Trial]) -> dict[str, dict[str, Any]]:
     """The log's records by trial id, each checked to be a finished trial of this run:
     a trial record (the report schema's), one of ``trials`` (its id and identity), once,
-    its figures finite.
+    its figures finite and its forces within :data:`~glbench.bench.trial.MAX_FORCE_N`.
 
     Raises:
         RunError: naming the file and line of the first record that is not.
@@ -177,9 +177,10 @@ def _checked_log(path: Path, trials: list[Trial]) -> dict[str, dict[str, Any]]:
             raise RunError(f"{where}: trial {tid}'s {', '.join(wrong)} differ from the run's trial of that id")
         if tid in finished:
             raise RunError(f"{where}: trial {tid} is already logged at line {lines[tid]}")
-        bad = non_finite(record["figures"])
+        bad = unphysical(record["figures"])
         if bad:
-            raise RunError(f"{where}: trial {tid}'s figure {bad[0]} is not finite")
+            value = record["figures"][bad[0]]
+            raise RunError(f"{where}: trial {tid}'s figure {bad[0]} = {value} is not finite or past {MAX_FORCE_N:g} N")
         finished[tid], lines[tid] = record, line
     return finished
 

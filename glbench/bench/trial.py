@@ -14,7 +14,18 @@ from glbench.bench.entries import parse_entry
 from glbench.bench.kinds import KINDS
 from glbench.bench.spec import TaskSpec
 
-__all__ = ["COST", "TRACE_KEY", "VIDEO_KEY", "Trial", "finite_or_invalid", "non_finite", "run_trial", "trial_cost"]
+__all__ = [
+    "COST",
+    "MAX_FORCE_N",
+    "TRACE_KEY",
+    "VIDEO_KEY",
+    "Trial",
+    "finite_or_invalid",
+    "non_finite",
+    "run_trial",
+    "trial_cost",
+    "unphysical",
+]
 
 TRACE_KEY = "_trace"
 """The record key under which a traced trial's trace travels to the runner (Parquet
@@ -109,19 +120,41 @@ def trial_cost(trial: Trial) -> float:
     return base * gripper_spec(trial.entry.split("/", 1)[0]).cost_factor
 
 
+MAX_FORCE_N = 5.0e4
+"""No force figure of a trial (a name ending ``_n``) exceeds 50 kN: that is five tonnes
+on a hand's pads, 7.7 times the 6.53 kN that GL-Robot's self-locked structure carries at
+its nut (:attr:`glbench.sim.rig.DriveForceCheck.structural_limit_n`) and 17 times the
+3 kN at which the longest pull stops (``max-force``'s ``cap_n``). A figure beyond it is
+no measurement: a broken simulation, or a forged log line."""
+
+
 def finite_or_invalid(outcome: str, figures: dict[str, Any]) -> tuple[str, dict[str, Any]]:
-    """A trial whose figures are all finite as it is; one with a NaN or infinite figure
-    is ``invalid_simulation`` (a finite physics gives finite figures), without those
-    figures and with a ``detail`` naming them.
+    """A trial whose figures are all finite, and its forces within :data:`MAX_FORCE_N`,
+    as it is; any other is ``invalid_simulation`` (a finite physics gives finite
+    figures), without those figures and with a ``detail`` naming them.
     """
-    bad = non_finite(figures)
+    bad = unphysical(figures)
     if not bad:
         return outcome, figures
     kept = {k: v for k, v in figures.items() if k not in bad}
-    kept["detail"] = f"not finite: {', '.join(f'{k} = {figures[k]}' for k in bad)} (the trial was {outcome})"
+    kept["detail"] = f"not finite or past {MAX_FORCE_N:g} N: {', '.join(f'{k} = {figures[k]}' for k in bad)} " + (
+        f"(the trial was {outcome})"
+    )
     return "invalid_simulation", kept
 
 
 def non_finite(figures: dict[str, Any]) -> list[str]:
     """The names of ``figures`` that are NaN or infinite, sorted."""
     return sorted(k for k, v in figures.items() if isinstance(v, float) and not math.isfinite(v))
+
+
+def unphysical(figures: dict[str, Any]) -> list[str]:
+    """The names of ``figures`` that are not finite, or forces past :data:`MAX_FORCE_N`,
+    sorted.
+    """
+    forces = [
+        k
+        for k, v in figures.items()
+        if k.endswith("_n") and isinstance(v, int | float) and not isinstance(v, bool) and abs(v) > MAX_FORCE_N
+    ]
+    return sorted(set(non_finite(figures)) | set(forces))
