@@ -12,7 +12,7 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from glbench import __version__
 from glbench.errors import GLBenchError, ParameterError
@@ -683,8 +683,17 @@ def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
     )
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose refusal is one line, as every other refusal of the CLI:
+    the problem, and where the usage is (argparse prints the whole usage first).
+    """
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
+
+
 def _build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="glbench", description="GL-Robot grasping benchmark")
+    parser = _Parser(prog="glbench", description="GL-Robot grasping benchmark")
     parser.add_argument("--version", action="version", version=f"glbench {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     mech = sub.add_parser("mechanism", help="report GL-Robot's design envelope, computed by the mechanism model")

@@ -126,10 +126,10 @@ def _cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
     except _Reached:
         capsys.readouterr()
         return
-    except SystemExit as exc:  # argparse: its usage, then one error line
+    except SystemExit as exc:  # refused by the argument parser
         assert exc.code == 2, argv
         err = capsys.readouterr().err
-        assert "Traceback" not in err and "error:" in err.strip().splitlines()[-1], (argv, err)
+        assert err.count("\n") == 1 and err.startswith("glbench") and ": error: " in err, (argv, err)
         return
     err = capsys.readouterr().err
     assert code in (0, 2), (argv, code, err)
