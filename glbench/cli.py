@@ -262,6 +262,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
             raise ParameterError("--entries", f"needs entry names separated by commas, got {args.entries!r}")
         suite = dataclasses.replace(suite, entries=parse_entries("--entries", names, "entry"))
     trials = expand(suite, args.seed, args.fidelity)
+    if args.model is not None:  # a bad model file is refused before the run says anything
+        from glbench.sensing.ms_lstm import load_model
+
+        load_model(args.model)
     print(
         f"{suite.name}: {len(suite.tasks)} task(s) × {len(suite.entry_names)} entries, {len(trials)} trials, "
         f"seed {args.seed}, {args.fidelity} fidelity"

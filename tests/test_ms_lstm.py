@@ -357,8 +357,9 @@ def test_a_model_file_is_checked_against_its_sha256(model_file, tmp_path, mutate
         load_model(path)
     out = tmp_path / "run"
     assert main(["run", "squeeze-quick", "--model", str(path), "--out", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "bad.pt" in err and match in err
+    captured = capsys.readouterr()
+    assert captured.err.count("\n") == 1 and "bad.pt" in captured.err and match in captured.err
+    assert captured.out == ""  # refused before the run says anything
     assert not out.exists()  # refused before any work
 
 

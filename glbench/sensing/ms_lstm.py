@@ -200,10 +200,17 @@ def save_model(path: pathlib.Path, model: MSLSTMModel) -> None:
 
 
 def _reason(exc: BaseException) -> str:
-    """The telling line of a load error (torch's weights-only refusal names the global)."""
+    """The telling sentence of a load error: torch's weights-only refusal says what it
+    met after ``WeightsUnpickler error:`` (on that line or the next), past its advice.
+    """
     lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
-    told = next((ln for ln in lines if "WeightsUnpickler error" in ln), lines[0] if lines else "")
-    return f"{type(exc).__name__}: {told[:200]}"
+    marker = "WeightsUnpickler error:"
+    at = next((i for i, ln in enumerate(lines) if marker in ln), None)
+    if at is None:
+        told = lines[0] if lines else ""
+    else:
+        told = lines[at].split(marker, 1)[1].strip() or (lines[at + 1] if at + 1 < len(lines) else "")
+    return f"{type(exc).__name__}: {told.split('. ')[0][:200]}"
 
 
 def _bad(path: pathlib.Path, why: str) -> ParameterError:
