@@ -36,8 +36,8 @@ STALL_CURRENT_SHARE = 0.9
 STALL_S = 0.1
 """... for 0.1 s (100 control periods): a squeeze, not a current spike."""
 MAX_PHASE_S = 600.0
-"""The longest close or hold the demo takes [s]: ten minutes of simulated time, about
-half an hour of this machine's."""
+"""The longest close or hold the demo takes [s]: ten minutes of simulated time, ten
+times the slowest close from the open hand (:data:`CLOSE_LIMIT_S`)."""
 CYLINDER_FRICTION = 0.8
 """The demo cylinder's friction against the pads (designed: the top of rubber on hard
 plastic's 0.4–0.8); its set-up states it to the estimator."""
@@ -121,6 +121,8 @@ def check_demo_options(name: Callable[[str], str] = lambda field: field, **value
     from glbench.robots.arms import ARMS
     from glbench.sim.settings import FIDELITIES
 
+    # (largest value, its unit and why): the driver's limits, and for the API's cylinder
+    # and lift what the scene holds — the UR5's 5 kg payload, a table-top object
     ranges = {
         "speed_rpm": (DEFAULT_MOTOR.max_speed_rpm, "rpm, the driver's fastest"),
         "current_limit_a": (DEFAULT_MOTOR.max_current_a, "A, the driver's absolute limit"),
@@ -128,7 +130,7 @@ def check_demo_options(name: Callable[[str], str] = lambda field: field, **value
         "close_limit_s": (MAX_PHASE_S, "s"),
         "radius_m": (0.2, "m"),
         "height_m": (0.5, "m"),
-        "mass_kg": (5.0, "kg"),
+        "mass_kg": (5.0, "kg, the UR5's payload"),
         "lift_m": (0.5, "m"),
     }
     for field, value in values.items():
