@@ -134,20 +134,25 @@ def test_the_locked_window_starts_again_when_the_motor_drives():
         check.update(0.0)
 
 
-def test_a_trial_whose_drive_cannot_feel_its_load_is_invalid(monkeypatch):
-    """A motor stepped on half the nut's force drives on at full speed into the sensor
-    while the physics loads the nut past what the screw can transmit: the squeeze trial
-    ends as ``invalid_simulation`` naming the drive force."""
+def _current_limit_squeeze(fidelity: str):
+    """A 100 N current-limit squeeze of the sensor at θ1 = 50°, as a task runs it."""
     from glbench.bench.entries import parse_entry
     from glbench.bench.kinds import KINDS
 
-    real_step = MotorDriver.step
-    monkeypatch.setattr(MotorDriver, "step", lambda self, dt, force: real_step(self, dt, 0.5 * force))
     kind = KINDS["squeeze"]
     params = kind.validate("t", {"theta1_deg": [50.0], "set_force_n": [100.0], "settle_s": 2.0, "average_s": 0.3})
     entry = parse_entry("gl-robot/model/current-limit")
     (point,) = kind.points(params, entry)
-    outcome = kind.run(params, point, 0, "linkage", entry)
+    return kind.run(params, point, 0, fidelity, entry)
+
+
+def test_a_trial_whose_drive_cannot_feel_its_load_is_invalid(monkeypatch):
+    """A motor stepped on half the nut's force drives on at full speed into the sensor
+    while the physics loads the nut past what the screw can transmit: the squeeze trial
+    ends as ``invalid_simulation`` naming the drive force."""
+    real_step = MotorDriver.step
+    monkeypatch.setattr(MotorDriver, "step", lambda self, dt, force: real_step(self, dt, 0.5 * force))
+    outcome = _current_limit_squeeze("linkage")
     assert outcome.outcome == "invalid_simulation"
     assert "drive_force" in str(outcome.figures["detail"])
 
@@ -156,9 +161,6 @@ def test_a_trial_whose_locked_screw_carries_more_than_the_structure_is_invalid(m
     """The same squeeze with the structure's limit put at 50 N: once the close stalls on
     the sensor, the self-locked nut carries its grip's several hundred newtons past it,
     and the trial ends as ``invalid_simulation`` naming the locked load."""
-    from glbench.bench.entries import parse_entry
-    from glbench.bench.kinds import KINDS
-
     real_init = DriveForceCheck.__init__
 
     def weak(self, *args, **kwargs):
@@ -166,11 +168,7 @@ def test_a_trial_whose_locked_screw_carries_more_than_the_structure_is_invalid(m
         self.structural_limit_n = 50.0
 
     monkeypatch.setattr(DriveForceCheck, "__init__", weak)
-    kind = KINDS["squeeze"]
-    params = kind.validate("t", {"theta1_deg": [50.0], "set_force_n": [100.0], "settle_s": 2.0, "average_s": 0.3})
-    entry = parse_entry("gl-robot/model/current-limit")
-    (point,) = kind.points(params, entry)
-    outcome = kind.run(params, point, 0, "transmission", entry)
+    outcome = _current_limit_squeeze("transmission")
     assert outcome.outcome == "invalid_simulation"
     assert "locked_load" in str(outcome.figures["detail"])
 
