@@ -199,14 +199,15 @@ def _cmd_validate(args: argparse.Namespace) -> int:
         report = validation_report(convergence=not args.no_convergence)
     print("model against physics, fidelity linkage (frictionless posts at the distal midpoints, Eq. 34 fed the")
     print("measured joint angles, contact arms and nut force; both fingers, averaged over 0.5 s):")
-    print("  θ1 [deg]  set [N]  sim r [N]  sim l [N]  model [N]  total err  worst finger  drift [mm]")
+    print("  θ1 [deg]  set [N]  sim r [N]  sim l [N]  model [N]  total err  worst finger  drift [mm]  swing [N]")
     for r in report["frictionless_pinch"]:
         sim = r["sim_force_n"]
         print(
             f"  {r['theta1_deg']:8.0f}  {r['set_force_n']:7.0f}  {sim['r']:9.1f}  {sim['l']:9.1f}  "
             f"{r['model_force_n']:9.1f}  {100 * r['total_error']:+8.2f}%  {100 * r['worst_finger_error']:11.2f}%  "
-            f"{1e3 * r['max_loop_drift_m']:9.3f}"
+            f"{1e3 * r['max_loop_drift_m']:9.3f}  {max(r['sim_force_swing_n'].values()):9.1f}"
         )
+    print("  (swing: the distal's contact force's standard deviation from step to step over the hold)")
     print("  enveloping grasps (posts at phalanx midpoints; the model with its engaged stops):")
     for g in report["enveloping"]:
         sim = g["sim_force_n"]["r"]
@@ -216,16 +217,19 @@ def _cmd_validate(args: argparse.Namespace) -> int:
             f"paper's deletion {tuple(round(x, 1) for x in g['paper_deletion_n'])} N; "
             f"total {100 * g['total_error']:+.2f}%, worst phalanx {100 * g['worst_phalanx_error']:.2f}%"
         )
-    friction = 100 * report["with_friction_max_total_error"]
-    print(f"  with friction μ = 0.5 on the posts: largest total difference {friction:.2f}%")
+    friction, swing = 100 * report["with_friction_max_total_error"], report["with_friction_max_swing_n"]
+    print(f"  with friction μ = 0.5 on the posts: largest total difference {friction:.2f}%, swing {swing:.1f} N")
     fk = ", ".join(f"{a} {v:.2e} m" for a, v in report["fk_pinocchio_vs_pybullet_max_m"].items())
     print(f"  Pinocchio against PyBullet, 200 random arm configurations: {fk}")
-    print("  linkage against transmission (same pinches): θ1, set → total force each, difference, largest joint gap")
+    print(
+        "  linkage against transmission (same pinches): θ1, set → total force each, difference, largest joint gap, "
+        "swing each"
+    )
     for c in report["linkage_vs_transmission"]:
         print(
             f"    {c['theta1_deg']:4.0f}° {c['set_force_n']:5.0f} N: {c['linkage_total_n']:7.1f} / "
             f"{c['transmission_total_n']:7.1f} N  {100 * c['total_difference']:+6.2f}%  "
-            f"{c['max_joint_difference_deg']:.3f}°"
+            f"{c['max_joint_difference_deg']:.3f}°  {c['linkage_swing_n']:.1f} / {c['transmission_swing_n']:.1f} N"
         )
     if "convergence_50deg_125N" in report:
         print("  convergence study (θ1 = 50°, 125 N): setting → sim force, error against the model, loop drift")

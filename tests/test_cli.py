@@ -58,6 +58,13 @@ def test_validate_quick_writes_its_figures(tmp_path, capsys):
     assert all(v < 1e-6 for v in data["fk_pinocchio_vs_pybullet_max_m"].values())
     (comparison,) = data["linkage_vs_transmission"]
     assert abs(comparison["total_difference"]) <= 0.05 and comparison["max_joint_difference_deg"] < 1.0
+    # the frictionless linkage pinch holds its contact from step to step; how much the
+    # others chatter is reported (the CHANGELOG gives the figures)
+    (pinch,) = data["frictionless_pinch"]
+    assert max(pinch["sim_force_swing_n"].values()) < 0.02 * max(pinch["sim_force_n"].values())
+    assert comparison["linkage_swing_n"] == max(pinch["sim_force_swing_n"].values())
+    assert comparison["transmission_swing_n"] >= 0.0 and data["with_friction_max_swing_n"] >= 0.0
+    assert "swing" in text
 
 
 @pytest.mark.parametrize(

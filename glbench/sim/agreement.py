@@ -90,6 +90,9 @@ class PinchResult:
     Attributes:
         theta1_deg, set_force_n: the case.
         sim_force_n: per finger, the simulated normal force on the distal pad [N].
+        sim_force_swing_n: per finger, that force's standard deviation from step to step
+            over the hold [N]: how far one step's contact force is from the mean the
+            figures average (a contact that chatters, rather than one that holds).
         sim_friction_n: per finger, the simulated friction force on it [N].
         model_force_n: the model's force from the measured state [N].
         contact_arm_m: per finger, the measured k3 [m].
@@ -101,6 +104,7 @@ class PinchResult:
     theta1_deg: float
     set_force_n: float
     sim_force_n: dict[str, float]
+    sim_force_swing_n: dict[str, float]
     sim_friction_n: dict[str, float]
     model_force_n: float
     contact_arm_m: dict[str, float]
@@ -138,6 +142,7 @@ def measure_pinch(
         rig.run(command, settle_s)
         n = round(average_s / settings.timestep_s)
         sim = {"r": 0.0, "l": 0.0}
+        square = {"r": 0.0, "l": 0.0}
         fric = {"r": 0.0, "l": 0.0}
         arm = {"r": 0.0, "l": 0.0}
         model = 0.0
@@ -148,6 +153,7 @@ def measure_pinch(
             for f in sim:
                 contact = truth.contacts[f]["distal"]
                 sim[f] += contact.normal_n / n
+                square[f] += contact.normal_n**2 / n
                 fric[f] += contact.friction_n / n
                 arm[f] += rig.robot.contact_arm_m(f, "distal", contact.point_m) / n
             t1, t2, t3 = truth.theta_rad["r"]
@@ -156,7 +162,8 @@ def measure_pinch(
             model += parallel_force(p, t1, tau_a, 0.5 * p.l3_m) / n
             drift = max(drift, rig.robot.loop_drift_m())
         theta = {f: rig.robot.phalanx_angles(f) for f in ("r", "l")}
-        return PinchResult(theta1_deg, set_force_n, sim, fric, model, arm, drift, theta, fidelity)
+        swing = {f: math.sqrt(max(0.0, square[f] - sim[f] ** 2)) for f in sim}
+        return PinchResult(theta1_deg, set_force_n, sim, swing, fric, model, arm, drift, theta, fidelity)
     finally:
         rig.world.close()
 
@@ -348,6 +355,7 @@ def validation_report(
         "frictionless_max_finger_error": max(r.worst_finger_error for r in pinches),
         "with_friction_0_5": [row(r) for r in with_friction],
         "with_friction_max_total_error": max(abs(r.total_error) for r in with_friction),
+        "with_friction_max_swing_n": max(max(r.sim_force_swing_n.values()) for r in with_friction),
         "max_loop_drift_m": max(*(r.max_loop_drift_m for r in pinches), *(g.max_loop_drift_m for g in grasps)),
         "fk_pinocchio_vs_pybullet_max_m": {arm: _fk_agreement(arm) for arm in ("ur5", "panda")},
     }
@@ -360,6 +368,8 @@ def validation_report(
                 "set_force_n": r.set_force_n,
                 "linkage_total_n": sum(r.sim_force_n.values()),
                 "transmission_total_n": sum(t.sim_force_n.values()),
+                "linkage_swing_n": max(r.sim_force_swing_n.values()),
+                "transmission_swing_n": max(t.sim_force_swing_n.values()),
                 "total_difference": sum(t.sim_force_n.values()) / sum(r.sim_force_n.values()) - 1.0,
                 "max_joint_difference_deg": max(
                     abs(a - b) / _DEG for f in ("r", "l") for a, b in zip(r.theta_rad[f], t.theta_rad[f], strict=True)
