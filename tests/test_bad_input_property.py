@@ -32,7 +32,12 @@ TASKS = {name: tomllib.loads((TASKS_DIR / f"{name}.toml").read_text()) for name 
 OBJECT_SPECS = {p.parent.name: tomllib.loads(p.read_text()) for p in sorted(OBJECTS_DIR.glob(f"*/{SPEC_NAME}"))}
 SUITES = {p.stem: tomllib.loads(p.read_text()) for p in sorted((TASKS_DIR / "suites").glob("*.toml"))}
 
-RUNS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+RUNS = settings(
+    max_examples=100, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+"""The same 100 draws every run: a CI run cannot fail on a draw no earlier run made. To
+explore further, raise ``max_examples`` and drop ``derandomize`` (this stop ran 1,500 a
+property once)."""
 
 text = st.text(st.characters(blacklist_categories=("Cs", "Cc")), max_size=10)
 scalars = st.one_of(
