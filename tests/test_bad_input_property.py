@@ -36,8 +36,7 @@ RUNS = settings(
     max_examples=100, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 """The same 100 draws every run: a CI run cannot fail on a draw no earlier run made. To
-explore further, raise ``max_examples`` and drop ``derandomize`` (this stop ran 1,500 a
-property once)."""
+explore further, raise ``max_examples`` and drop ``derandomize``."""
 
 text = st.text(st.characters(blacklist_categories=("Cs", "Cc")), max_size=10)
 scalars = st.one_of(
