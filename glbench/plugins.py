@@ -126,6 +126,8 @@ def load_plugins(modules: Iterable[str]) -> None:
     for module in modules:
         if module in _PLUGINS:
             continue
+        if not all(part.isidentifier() for part in module.split(".")):
+            raise ParameterError("plugin", f"must be a module's dotted name (as `import` takes it), got {module!r}")
         try:
             importlib.import_module(module)
         except ImportError as exc:

@@ -5,8 +5,9 @@ The specs start from the shipped ones and are mutated (a key dropped, a value re
 by one of another type, out of range, not finite, or nested), so that most reach the
 deep checks of the kinds and the object parser. A command line that passes every check
 reaches the work, which these tests stop at its door (the run's backend, the demo's
-world, the model's report): what is asserted is that nothing gets there unchecked, and
-nothing that is refused takes a traceback on the way.
+world, the model's report, the validation, the calibration, the dataset's generation,
+the training): what is asserted is that nothing that is refused takes a traceback on
+the way.
 """
 
 from __future__ import annotations
@@ -153,6 +154,10 @@ def doors(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     monkeypatch.setattr("glbench.bench.runner.backend", lambda name: reached)
     monkeypatch.setattr("glbench.demo._pick", reached)
     monkeypatch.setattr("glbench.mechanism.envelope.design_report", reached)
+    monkeypatch.setattr("glbench.sim.agreement.validation_report", reached)
+    monkeypatch.setattr("glbench.bench.calibration.calibrate_all", reached)
+    monkeypatch.setattr("glbench.bench.dataset.generate", reached)
+    monkeypatch.setattr("glbench.sensing.train.train", reached)
 
 
 @RUNS
@@ -205,8 +210,15 @@ WORDS = [
     "transmission", "127.0.0.1:1", "ur5", "scara", "/nonexistent/x", "{file}", "{file}/x", "{dir}", "{dir}/r.json",
     "--out", "--seed", "--workers", "--entries", "--fidelity", "--backend", "--address", "--model", "--traces",
     "--video", "--plugin", "--json", "--speed-rpm", "--current-limit-a", "--hold-s", "--close-limit-s", "--arm",
+    "--quick", "--no-convergence", "--per-object", "--speeds-rpm", "--epochs", "--lstm-set", "--compensation-set",
+    "a.parquet", "{file}.parquet",
 ]  # fmt: skip
-COMMANDS = [["run"], ["bench"], ["demo"], ["describe"], ["list"], ["leaderboard"], ["report"], ["mechanism"]]
+COMMANDS = [
+    ["run"], ["bench"], ["demo"], ["describe"], ["list"], ["leaderboard"], ["report"], ["mechanism"], ["validate"],
+    ["calibrate"], ["sensing", "dataset"], ["sensing", "train"],
+]  # fmt: skip
+"""Every command but the two that regenerate the repository's own files (``assets``,
+``objects``)."""
 
 
 @RUNS

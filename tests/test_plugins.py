@@ -103,6 +103,13 @@ def test_a_plugin_module_that_cannot_be_imported_is_exit_2(capsys):
     assert "plugin: cannot import plugin module 'no_such_plugin_module'" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("name", ["", ".relative", "a..b", "1st"])
+def test_a_plugin_name_that_is_no_module_name_is_exit_2(name, capsys):
+    assert main(["list", "kinds", "--plugin", name]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "plugin: must be a module's dotted name" in err
+
+
 def test_plugin_entries_run_in_the_pool_and_resume(plugin, tmp_path, capsys):
     task = tmp_path / "echo-task.toml"
     task.write_text(
