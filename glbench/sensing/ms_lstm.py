@@ -86,6 +86,7 @@ from glbench.errors import GLBenchError, ParameterError
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.drive import actuator_torque
 from glbench.mechanism.kinematics import nut_position, theta3_from_actuator
+from glbench.mechanism.scalar import LinearTable
 from glbench.mechanism.statics import Stop, constrained_contact_forces, tangential_jacobian
 from glbench.mechanism.workspace import crank_travel, pad_faces, parallel_gap
 from glbench.sensing.base import Estimate, GraspSetup
@@ -505,10 +506,11 @@ class _CrankFromEncoder:
         s = np.asarray(nut_position(params, ta))
         order = np.argsort(s)
         self._s, self._ta = s[order], ta[order]
+        self._table = LinearTable(self._s.tolist(), self._ta.tolist())  # numpy.interp's bits, per tick
         self._path = path
 
     def theta_a(self, encoder_rad: float) -> float:
-        return float(np.interp(self._path.nut_m(encoder_rad), self._s, self._ta))
+        return self._table(self._path.nut_m(encoder_rad))
 
 
 class MSLSTMEstimator:

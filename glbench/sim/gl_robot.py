@@ -125,14 +125,17 @@ class GLRobotBody:
         self.phalanx_links: list[list[int]] = [[self.link[f"{f}_{p}"] for p in PHALANX_NAMES] for f in FINGERS]
         """Per finger (``FINGERS`` order), its phalanges' link indices (``PHALANX_NAMES``
         order): what ground truth reads contacts on."""
-        self._torques: list[tuple[str, float]] = []  # (joint, torque) of the last before_step
+        self._torque_joints: list[str] = []  # the joints before_step commands, in its order
+        self._torques: list[float] = []  # their torques [N·m] in the last before_step
 
     @property
     def commanded_torques_nm(self) -> dict[str, float]:
         """Joint → the torque [N·m] the last :meth:`before_step` commanded (PyBullet reads
         TORQUE_CONTROL back as 0, so they are kept here).
         """
-        return dict(self._torques)
+        if not self._torques:  # before the first step
+            return {}
+        return dict(zip(self._torque_joints, self._torques, strict=True))
 
     def initial_theta(self, theta: tuple[float, float, float] | None) -> tuple[float, float, float]:
         """``theta``, or by default fully open in parallel mode."""
@@ -255,6 +258,7 @@ class GLRobotLinkage(GLRobotBody):
         self._phalanx_joints = [self.joint[f"{f}_{n}_joint"] for f in FINGERS for n in PHALANX_NAMES]
         self._spring_joint_names = [f"{f}_{n}_joint" for f in FINGERS for n in _SPRING_JOINTS]
         self._spring_joints = [self.joint[name] for name in self._spring_joint_names]
+        self._torque_joints = self._spring_joint_names
         world.add_check(self._check_loops)
         self._check_every = max(1, round(0.01 / world.settings.timestep_s))  # loop check at 100 Hz
 
@@ -341,7 +345,7 @@ class GLRobotLinkage(GLRobotBody):
         pb.setJointMotorControlArray(
             self.body, self._spring_joints, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c
         )
-        self._torques = list(zip(self._spring_joint_names, torques, strict=True))
+        self._torques = torques
 
     # --- state (ground truth: for scoring only) ------------------------------------
     def phalanx_angles(self, finger: str) -> tuple[float, float, float]:

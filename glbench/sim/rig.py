@@ -174,6 +174,10 @@ class GripperRig:
         self.driver = driver
         self.obj = obj
         self._nut_force_n = 0.0
+        # The screw–nut thread and the bearings are a spring in series with the rigid
+        # solver's impulses; their ~3 ms time constant is what the rotor feels.
+        s = world.settings
+        self._nut_filter = 1.0 - math.exp(-s.timestep_s / s.nut_force_filter_s)
         self.drive_check = DriveForceCheck(driver, world.settings.timestep_s, world.settings.nut_force_filter_s)
 
     def read(self) -> DriverReading:
@@ -188,14 +192,10 @@ class GripperRig:
         """
         if command is not None:
             self.driver.apply(command)
-        dt = self.world.settings.timestep_s
-        # The screw–nut thread and the bearings are a spring in series with the rigid
-        # solver's impulses; their ~3 ms time constant is what the rotor feels.
-        tau = self.world.settings.nut_force_filter_s
         nut_force = self.robot.nut_force_n()
         self.drive_check.update(nut_force)
-        self._nut_force_n += (nut_force - self._nut_force_n) * (1.0 - math.exp(-dt / tau))
-        self.driver.step(dt, self._nut_force_n)
+        self._nut_force_n += (nut_force - self._nut_force_n) * self._nut_filter
+        self.driver.step(self.world.settings.timestep_s, self._nut_force_n)
         self.robot.command_nut(self.driver.nut_travel_m(), self.driver.nut_speed_m_s())
         self.robot.before_step()
         for actor in self.actors:

@@ -60,11 +60,13 @@ class GLRobotTransmission(GLRobotBody):
         # the phalanx joints, finger by finger, for one joint-state query per step
         self._joint_names = [f"{f}_{n}_joint" for f in FINGERS for n in PHALANX_NAMES]
         self._joints = [self.joint[name] for name in self._joint_names]
+        self._torque_joints = self._joint_names
         self.nut_start_m = float(nut_position(params, crank_angle(params, *theta)))
         self._nut_target_m = self.nut_start_m
         self._nut_speed_m_s = 0.0
         self._nut_force_n = 0.0
         self._theta_a = {f: float(crank_angle(params, *theta)) for f in FINGERS}
+        self._crank_cmd: tuple[float, float, float] | None = None  # (nut target, θa, ds/dθa) last looked up
 
     def command_nut(self, travel_m: float, speed_m_s: float) -> None:
         """Hold the (virtual) nut at ``travel_m`` from its start, moving at ``speed_m_s``."""
@@ -84,9 +86,13 @@ class GLRobotTransmission(GLRobotBody):
         c = self._c
         p = self.params
         s = self.world.settings
-        ta_cmd = self._crank_of_nut(self._nut_target_m)
         linkage = self._linkage
-        ta_dot_cmd = self._nut_speed_m_s / linkage.nut_ratio(ta_cmd)
+        cached = self._crank_cmd
+        if cached is None or cached[0] != self._nut_target_m:  # the nut stands still in most steps
+            ta = self._crank_of_nut(self._nut_target_m)
+            cached = self._crank_cmd = (self._nut_target_m, ta, linkage.nut_ratio(ta))
+        ta_cmd = cached[1]
+        ta_dot_cmd = self._nut_speed_m_s / cached[2]
         k = p.spring_stiffness_nm_per_rad
         states = pb.getJointStates(self.body, self._joints, physicsClientId=c)
         torques: list[float] = []
@@ -109,7 +115,7 @@ class GLRobotTransmission(GLRobotBody):
             force += tau_a / linkage.nut_ratio(ta)
             self._theta_a[f] = ta
         pb.setJointMotorControlArray(self.body, self._joints, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c)
-        self._torques = list(zip(self._joint_names, torques, strict=True))
+        self._torques = torques
         self._nut_force_n = force
 
     def phalanx_angles(self, finger: str) -> tuple[float, float, float]:

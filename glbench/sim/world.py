@@ -256,7 +256,10 @@ class World:
         r = self.settings.scene_radius_m
         for body in self._watched:
             pos, orn = pb.getBasePositionAndOrientation(body, physicsClientId=self.client)
-            if not all(math.isfinite(x) for x in (*pos, *orn)):
+            # a sum is finite if every term is (the exact test only where it is not: per step)
+            if not math.isfinite(pos[0] + pos[1] + pos[2] + orn[0] + orn[1] + orn[2] + orn[3]) and not all(
+                math.isfinite(x) for x in (*pos, *orn)
+            ):
                 raise InvalidSimulation("nan", f"body {body} has a non-finite pose at t = {self.t:.3f} s")
             if math.hypot(*pos) > r:
                 raise InvalidSimulation(

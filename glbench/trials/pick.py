@@ -483,7 +483,9 @@ def _at_least(floor_a: float) -> Callable[[DriverCommand], DriverCommand]:
     """The current limit raised to ``floor_a``: the fingers must still close."""
 
     def adjust(command: DriverCommand) -> DriverCommand:
-        return command if command.current_limit_a >= floor_a else dataclasses.replace(command, current_limit_a=floor_a)
+        if command.current_limit_a >= floor_a:
+            return command
+        return DriverCommand(command.speed_rpm, floor_a, command.target_position_rad)  # per tick: no replace()
 
     return adjust
 
