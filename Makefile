@@ -19,9 +19,10 @@ bench: $(STAMP)
 	$(PY) -m glbench mechanism --json $(OUT)/mechanism.json
 	$(PY) -m glbench bench --out $(OUT)/bench
 
-## Lint, type-check, then the test suite on both cores (slow studies excluded).
+## Lint, type-check, then the test suite on both cores (slow studies excluded); a core that
+## runs out of tests takes the other's (worksteal): the long ones no longer end the run alone.
 test: $(STAMP) lint
-	$(PY) -m pytest -n 2 -m "not slow"
+	$(PY) -m pytest -n 2 --dist worksteal -m "not slow"
 
 lint: $(STAMP)
 	$(PY) -m ruff check glbench tests benchmarks examples
