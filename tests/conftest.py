@@ -9,6 +9,13 @@ from glbench.mechanism.validation import parallel_theta1_range
 DEG = math.pi / 180.0
 
 
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The tests marked ``long`` first (the runner's own rule for trials: the longest
+    first). On two cores a long test that starts last ends the run alone; started first,
+    the other core takes the short tests meanwhile (xdist's worksteal)."""
+    items.sort(key=lambda item: item.get_closest_marker("long") is None)
+
+
 @pytest.fixture(scope="session")
 def params() -> GLRobotParams:
     return DEFAULT_PARAMS

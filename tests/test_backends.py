@@ -65,6 +65,7 @@ def ray_head(monkeypatch):
         shutil.rmtree(temp, ignore_errors=True)
 
 
+@pytest.mark.long
 def test_ray_tasks_on_a_cluster_give_the_pools_report_and_resume_from_its_log(tmp_path, ray_head):
     suite = SuiteSpec("two", tuple(load_task(t) for t in TASKS))
     pool = load_report(run_suite(suite, tmp_path / "pool", workers=2, progress=None))

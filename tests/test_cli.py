@@ -46,6 +46,7 @@ def test_unwritable_json_path_is_one_line_and_exit_2(tmp_path):
     assert not (blocker / "m.json").exists()
 
 
+@pytest.mark.long
 def test_validate_quick_writes_its_figures(tmp_path, capsys):
     out = tmp_path / "v.json"
     assert main(["validate", "--quick", "--json", str(out)]) == 0

@@ -165,6 +165,7 @@ def test_force_feedback_slows_then_holds():
     assert c.step(r, Estimate(0.0, 50.0)).current_limit_a == 3.0
 
 
+@pytest.mark.long
 def test_the_shipped_calibration_is_a_fresh_one():
     shipped = json.loads(CALIBRATION_PATH.read_text())
     assert shipped == json.loads(dumps_json(calibrate_all()))

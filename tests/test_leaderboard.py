@@ -116,6 +116,7 @@ def test_an_unreadable_report_exits_2(tmp_path, capsys):
     assert not (tmp_path / "leaderboard.json").exists()
 
 
+@pytest.mark.long
 def test_make_bench_writes_a_valid_report_and_a_leaderboard_of_all_three_grippers(tmp_path):
     if shutil.which("make") is None:
         pytest.skip("make is not installed")
