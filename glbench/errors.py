@@ -68,7 +68,7 @@ class InvalidSimulation(GLBenchError):
 
     Args:
         reason: a short machine-readable name (``nan``, ``loop_drift``, ``penetration``,
-            ``left_scene``, ``drive_force``, ``locked_load``).
+            ``left_scene``, ``drive_force``, ``locked_load``, ``unreachable_pose``).
         detail: what was seen, with the figure and the tolerance.
     """
 

@@ -143,6 +143,24 @@ def test_a_torn_loop_ends_the_trial_as_invalid():
     world.close()
 
 
+def test_a_transmission_finger_thrown_where_its_drive_cannot_reach_ends_the_trial_as_invalid():
+    """A diverging simulation (an unstable drive spring threw the fingers around in the
+    demo) ends as invalid, not in the slider-crank's math domain error."""
+    from glbench.sim.settings import TRANSMISSION_SETTINGS
+    from glbench.sim.transmission import GLRobotTransmission
+
+    world = World(TRANSMISSION_SETTINGS, seed=3, table=False)
+    robot = GLRobotTransmission(world, T_flange_to_world=SIDEWAYS)
+    rig = GripperRig(world, robot, MotorDriver(P, seed=3, noise=False))
+    for name, deg in (("proximal", -180.0), ("intermediate", -180.0), ("distal", 60.0)):
+        pb.resetJointState(robot.body, robot.joint[f"r_{name}_joint"], deg * DEG, physicsClientId=world.client)
+    with pytest.raises(InvalidSimulation) as info:
+        rig.tick(DriverCommand(speed_rpm=0.0, current_limit_a=1.0))
+    assert info.value.reason == "unreachable_pose"
+    assert "finger r" in info.value.detail
+    world.close()
+
+
 def test_linkage_and_transmission_agree_on_the_same_grasp():
     results = {fid: measure_pinch(50.0, 125.0, fidelity=fid) for fid in ("linkage", "transmission")}
     link, trans = results["linkage"], results["transmission"]

@@ -12,12 +12,14 @@ is Σ τa / (ds/dθa) over both fingers.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 import pybullet as pb
 
 from glbench.description.gl_robot import ASSET_DIR, FINGERS, SERIAL_URDF_NAME
+from glbench.errors import InvalidSimulation
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.kinematics import crank_angle, nut_position
 from glbench.mechanism.params import PHALANX_NAMES
@@ -99,7 +101,16 @@ class GLRobotTransmission(GLRobotBody):
         force = 0.0
         for i, f in enumerate(FINGERS):
             (t1, w1), (t2, w2), (t3, w3) = (state[:2] for state in states[3 * i : 3 * i + 3])
-            ta, x1, x2, x3 = linkage.crank_and_transmission(t1, t2, t3)  # θa(q) and T's first row
+            try:
+                ta, x1, x2, x3 = linkage.crank_and_transmission(t1, t2, t3)  # θa(q) and T's first row
+                ratio = linkage.nut_ratio(ta)
+            except ValueError as e:  # the loop cannot close there (KinematicsError), or the slider-crank
+                raise InvalidSimulation(
+                    "unreachable_pose",
+                    f"finger {f} stands at θ = ({math.degrees(t1):.1f}°, {math.degrees(t2):.1f}°, "
+                    f"{math.degrees(t3):.1f}°) at t = {self.world.t:.3f} s, where its drive's linkage cannot "
+                    f"close ({e}): the physics diverged",
+                ) from e
             ta_dot = x1 * w1 + x2 * w2 + x3 * w3
             tau_a = s.drive_stiffness_nm_per_rad * (ta_cmd - ta) + s.drive_damping_nm_s_per_rad * (ta_dot_cmd - ta_dot)
             tau = [x1 * tau_a, x2 * tau_a - k * (t2 - p.theta2_free_rad), x3 * tau_a - k * (t3 - p.theta3_free_rad)]
@@ -112,7 +123,7 @@ class GLRobotTransmission(GLRobotBody):
                 tau[0] += lam
                 tau[1] += lam
             torques += tau
-            force += tau_a / linkage.nut_ratio(ta)
+            force += tau_a / ratio
             self._theta_a[f] = ta
         pb.setJointMotorControlArray(self.body, self._joints, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c)
         self._torques = torques
