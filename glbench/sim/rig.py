@@ -178,7 +178,7 @@ class GripperRig:
         # solver's impulses; their ~3 ms time constant is what the rotor feels.
         s = world.settings
         self._nut_filter = 1.0 - math.exp(-s.timestep_s / s.nut_force_filter_s)
-        self.drive_check = DriveForceCheck(driver, world.settings.timestep_s, world.settings.nut_force_filter_s)
+        self.drive_check = DriveForceCheck(driver, s.timestep_s, s.nut_force_filter_s)
 
     def read(self) -> DriverReading:
         """What the driver reports now."""

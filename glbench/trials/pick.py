@@ -485,7 +485,9 @@ def _at_least(floor_a: float) -> Callable[[DriverCommand], DriverCommand]:
     def adjust(command: DriverCommand) -> DriverCommand:
         if command.current_limit_a >= floor_a:
             return command
-        return DriverCommand(command.speed_rpm, floor_a, command.target_position_rad)  # per tick: no replace()
+        return DriverCommand(  # per tick: built directly, not by dataclasses.replace
+            speed_rpm=command.speed_rpm, current_limit_a=floor_a, target_position_rad=command.target_position_rad
+        )
 
     return adjust
 
