@@ -161,6 +161,46 @@ def test_a_transmission_finger_thrown_where_its_drive_cannot_reach_ends_the_tria
     world.close()
 
 
+def _distal_hold(stop_rows: str, friction: float) -> tuple[float, float]:
+    """The right distal's contact force on the sliding posts at θ1 = 50°, 100 N set, at
+    ``transmission``: its mean and its step-to-step spread over 0.1 s of the hold [N]."""
+    from glbench.sim.agreement import current_for_force
+    from glbench.sim.settings import TRANSMISSION_SETTINGS
+
+    settings = TRANSMISSION_SETTINGS.with_(stop_rows=stop_rows)
+    rig = pinch_rig(50.0, fidelity="transmission", friction=friction, settings=settings)
+    command = DriverCommand(speed_rpm=60.0, current_limit_a=current_for_force(50.0, 100.0, P))
+    rig.run(command, 2.0)
+    forces = []
+    for _ in range(round(0.1 / settings.timestep_s)):
+        rig.tick(command)
+        forces.append(rig.truth().contacts["r"]["distal"].normal_n)
+    rig.world.close()
+    return float(np.mean(forces)), float(np.std(forces))
+
+
+def test_held_stop_rows_steady_the_pinch_and_friction_takes_its_cone_edge_share():
+    """With Bullet's lapsing limit rows the distal, loaded onto its θ3 stop, is driven
+    through it and back: its contact force swings. Held, it is steady, the frictionless
+    force the same; with μ = 0.5 on the posts the pad slid in along its arc as the grip
+    built, so friction took its cone's edge: the drive's work N·δn + μN·δt with
+    δt/δn = cot θ1 leaves N = N0 / (1 + μ cot θ1), 0.70 of N0 at 50°."""
+    lapsing_mean, lapsing_swing = _distal_hold("bullet", 0.0)
+    held_mean, held_swing = _distal_hold("held", 0.0)
+    held_friction_mean, held_friction_swing = _distal_hold("held", 0.5)
+    assert lapsing_swing > 0.05 * lapsing_mean  # what it removes
+    assert held_swing < 0.01 * held_mean and held_friction_swing < 0.01 * held_friction_mean
+    assert held_mean == pytest.approx(lapsing_mean, rel=0.01)
+    assert held_friction_mean == pytest.approx(held_mean / (1.0 + 0.5 / math.tan(50.0 * DEG)), rel=0.02)
+
+
+def test_stop_rows_must_be_known():
+    from glbench.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="stop_rows"):
+        LINKAGE_SETTINGS.with_(stop_rows="soft")
+
+
 def test_linkage_and_transmission_agree_on_the_same_grasp():
     results = {fid: measure_pinch(50.0, 125.0, fidelity=fid) for fid in ("linkage", "transmission")}
     link, trans = results["linkage"], results["transmission"]

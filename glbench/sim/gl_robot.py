@@ -26,7 +26,7 @@ from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
 from glbench.mechanism.params import PHALANX_NAMES
 from glbench.sim.world import World, name_maps
 
-__all__ = ["PAD_FRICTION", "PAD_TORSION_RADIUS_M", "GLRobotBody", "GLRobotLinkage", "Pose"]
+__all__ = ["PAD_FRICTION", "PAD_TORSION_RADIUS_M", "GLRobotBody", "GLRobotLinkage", "HeldStops", "Pose"]
 
 
 Pose = tuple[tuple[float, float, float], tuple[float, float, float, float]]
@@ -58,6 +58,70 @@ friction 0. r = 5 mm is a strip across the 20 mm pad under uniform pressure (r =
 the patch a flat face or an edge makes across the pad; a wider face has more, a ball's
 small patch less. Without it the hammer, the adjustable wrench and the 25 kg dumbbell
 turned in the grip (31°, 77°, 38°); with it they turn 1.4°, 0.2°, 4.7°."""
+
+
+class HeldStops:
+    """Lower joint stops whose limit rows keep acting while a joint rests on them.
+
+    Built where ``SimSettings.stop_rows`` is ``"held"``. Before each step, each joint's
+    lower limit is:
+
+    * where the joint is, if it rests on its stop or within :attr:`MARGIN_RAD` above it
+      (turning away slower than :attr:`LEAVING_RAD_S`): the row acts with no error to
+      correct, so it holds the joint without pushing it clear;
+    * part of the way back to the stop (:attr:`RETURN`), if the joint is through it by
+      less than :attr:`DEEP_RAD`: pushed back, the limit still above the joint;
+    * the stop itself otherwise: a joint clear of it or leaving it, or one driven deep
+      through it (Bullet's own correction then).
+
+    Args:
+        body: the body whose joints these are.
+        joints: the joints' indices (each lower limit is its stop; the upper ones stay).
+        client: the physics client.
+    """
+
+    DEEP_RAD = 0.01
+    """0.57°: over three times the deepest a loaded stop was driven through by a lapsing row
+    (0.17°, the distal on the parallel pull-out's block); deeper is a crash into the stop."""
+    RETURN = 0.5
+    """The share of a joint's depth through its stop that the limit moves back per step:
+    any share below 1 keeps the limit above the joint, so the row never lapses."""
+    MARGIN_RAD = 5.0e-4
+    """How far above its stop a resting joint is held where it is (0.03°)."""
+    LEAVING_RAD_S = 1.0e-3
+    """A joint turning away from its stop faster than this leaves it: 1 mrad/s. Measured
+    at ``transmission``: a held distal's speed is below 1e-15 rad/s in the hold, and the
+    distal wrapping the 40° graded cylinder at 60 rpm turns in at up to 0.61 rad/s."""
+
+    def __init__(self, body: int, joints: list[int], client: int) -> None:
+        self.body = body
+        self.joints = list(joints)
+        self._c = client
+        info = [pb.getJointInfo(body, j, physicsClientId=client) for j in self.joints]
+        self.stops = [float(i[8]) for i in info]
+        self._upper = [float(i[9]) for i in info]
+        self._lower = list(self.stops)  # the limits set now
+
+    def apply(self) -> None:
+        """Set each joint's lower limit for the next step."""
+        states = pb.getJointStates(self.body, self.joints, physicsClientId=self._c)
+        for i, (stop, state) in enumerate(zip(self.stops, states, strict=True)):
+            q, v = state[0], state[1]
+            if stop - self.DEEP_RAD <= q < stop:
+                lower = q + self.RETURN * (stop - q)
+            elif stop <= q <= stop + self.MARGIN_RAD and v <= self.LEAVING_RAD_S:
+                lower = q
+            else:
+                lower = stop
+            if lower != self._lower[i]:
+                pb.changeDynamics(
+                    self.body,
+                    self.joints[i],
+                    jointLowerLimit=lower,
+                    jointUpperLimit=self._upper[i],
+                    physicsClientId=self._c,
+                )
+                self._lower[i] = lower
 
 
 _SPRING_JOINTS = ("intermediate", "rocker", "parallelogram_bar", "proximal", "distal")
@@ -125,6 +189,10 @@ class GLRobotBody:
         self.phalanx_links: list[list[int]] = [[self.link[f"{f}_{p}"] for p in PHALANX_NAMES] for f in FINGERS]
         """Per finger (``FINGERS`` order), its phalanges' link indices (``PHALANX_NAMES``
         order): what ground truth reads contacts on."""
+        self.held_stops: HeldStops | None = None
+        """The loaded stops' rows kept acting (``stop_rows = "held"``), or None."""
+        if world.settings.stop_rows == "held":
+            self.held_stops = HeldStops(self.body, [self.joint[n] for n in self.loaded_stop_joints()], c)
         self._torque_joints: list[str] = []  # the joints before_step commands, in its order
         self._torques: list[float] = []  # their torques [N·m] in the last before_step
 
@@ -165,6 +233,10 @@ class GLRobotBody:
     def before_step(self) -> None:
         """Apply the actuator, springs and stops for the next step."""
         raise NotImplementedError
+
+    def loaded_stop_joints(self) -> list[str]:
+        """The joints whose lower limit is a stop that a grasp loads: the distals' θ3 stop."""
+        return [f"{f}_distal_joint" for f in FINGERS]
 
     def phalanx_angles(self, finger: str) -> tuple[float, float, float]:
         """(θ1, θ2, θ3) of ``finger`` [rad], in the model's coordinates."""
@@ -304,10 +376,16 @@ class GLRobotLinkage(GLRobotBody):
         return float(pb.getJointState(self.body, self.joint["nut_joint"], physicsClientId=self._c)[3])
 
     # --- per step ----------------------------------------------------------------
+    def loaded_stop_joints(self) -> list[str]:
+        """The distals' θ3 stops and the intermediates' parallelogram stops (their lower limits)."""
+        return [*super().loaded_stop_joints(), *(f"{f}_intermediate_joint" for f in FINGERS)]
+
     def before_step(self) -> None:
         """Apply the nut set-point, the springs and the θ2 stop for the next step."""
         c = self._c
         s = self.world.settings
+        if self.held_stops is not None:
+            self.held_stops.apply()
         pb.setJointMotorControl2(
             self.body,
             self.joint["nut_joint"],

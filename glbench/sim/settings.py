@@ -14,10 +14,21 @@ from typing import Literal
 
 from glbench.errors import ParameterError
 
-__all__ = ["FIDELITIES", "LINKAGE_SETTINGS", "TRANSMISSION_SETTINGS", "Fidelity", "SimSettings", "settings_for"]
+__all__ = [
+    "FIDELITIES",
+    "LINKAGE_SETTINGS",
+    "STOP_ROWS",
+    "TRANSMISSION_SETTINGS",
+    "Fidelity",
+    "SimSettings",
+    "StopRows",
+    "settings_for",
+]
 
 Fidelity = Literal["linkage", "transmission"]
 FIDELITIES: tuple[Fidelity, ...] = ("linkage", "transmission")
+StopRows = Literal["bullet", "held"]
+STOP_ROWS: tuple[StopRows, ...] = ("bullet", "held")
 
 
 @dataclass(frozen=True)
@@ -87,6 +98,16 @@ class SimSettings:
     stop θ1 + θ2 ≥ α_parallel (5e3 there, see TRANSMISSION_SETTINGS)."""
     stop_damping_nm_s_per_rad: float = 2.0
     """Damping of that stop (about critical for the intermediate's inflated inertia)."""
+    stop_rows: StopRows = "bullet"
+    """How the joint-limit stops that a grasp loads act: the distal's θ3 stop, and at
+    ``linkage`` the parallelogram stop (:class:`glbench.sim.gl_robot.HeldStops`).
+    ``bullet``: Bullet's limit rows as they are. In this Bullet a limit's row acts only
+    while the joint is past the limit (inside the range its target ignores the joint's
+    speed), so a loaded stop that its error correction lifts just clear lets go, and the
+    load drives the joint through it again: the contact force swings from step to step
+    (``glbench validate``'s swing). ``held``: the limit follows a joint that rests on its
+    stop, so that the row keeps acting. Not the default: the sensing sets, the model and
+    the calibrations were made with ``bullet``, and it moves every friction figure."""
 
     def __post_init__(self) -> None:
         for name in ("timestep_s", "inertia_inflation", "loop_drift_tolerance_m", "penetration_tolerance_m"):
@@ -97,6 +118,8 @@ class SimSettings:
             raise ParameterError("timestep_s", f"must be <= 0.01 s, got {self.timestep_s!r}")
         if not 1 <= self.solver_iterations <= 10000:
             raise ParameterError("solver_iterations", f"must be in [1, 10000], got {self.solver_iterations!r}")
+        if self.stop_rows not in STOP_ROWS:
+            raise ParameterError("stop_rows", f"must be one of {', '.join(STOP_ROWS)}, got {self.stop_rows!r}")
         if self.fidelity not in FIDELITIES:
             raise ParameterError("fidelity", f"must be one of {', '.join(FIDELITIES)}, got {self.fidelity!r}")
         if not 0.0 < self.erp <= 1.0:

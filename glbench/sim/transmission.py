@@ -88,6 +88,8 @@ class GLRobotTransmission(GLRobotBody):
         c = self._c
         p = self.params
         s = self.world.settings
+        if self.held_stops is not None:
+            self.held_stops.apply()
         linkage = self._linkage
         cached = self._crank_cmd
         if cached is None or cached[0] != self._nut_target_m:  # the nut stands still in most steps
