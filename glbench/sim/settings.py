@@ -59,10 +59,15 @@ class SimSettings:
     corrected with it on."""
     gravity_m_s2: float = 9.81
     """Standard gravity."""
-    inertia_inflation: float = 30.0
-    """Rotational inertia of every robot link ×30: the millimetre-sized linkage parts
+    inertia_inflation: float = 50.0
+    """Rotational inertia of every robot link ×50: the millimetre-sized linkage parts
     have ~1e-8 kg·m², which the solver cannot converge against 100 N loads (drift
-    3.1 mm at ×1, 0.32 mm at ×30, 0.32 mm at ×100)."""
+    3.1 mm at ×1, 0.32 mm at ×30, 0.32 mm at ×100). Below ×50 a pinch whose pads' friction
+    holds chatters: at ×30 the distal's force on the sliding posts (μ = 0.5, 100 N set at
+    θ1 = 50°) ran a 5-step cycle between 10 and 193 N, at ×40 it swung by 48 N; from ×50
+    it holds at 75.5 N, 0.708 of the frictionless force, friction at its cone's edge.
+    ×100 holds it too, but sent the pick's grip on the 40° cylinder to 958 N (81 N at
+    ×50)."""
     link_mass_floor_kg: float = 0.05
     """Links lighter than 50 g (rocker 1.9 g, rods 6.3 g, bar 9 g, crank 14 g) are made
     50 g, which conditions the constraint solve (drift 0.32 → 0.06 mm at 300 N). It
