@@ -1,6 +1,7 @@
 """The command line: the mechanism report and its JSON, bad input → exit 2."""
 
 import json
+import math
 import shlex
 import subprocess
 import sys
@@ -64,7 +65,16 @@ def test_validate_quick_writes_its_figures(tmp_path, capsys):
     (pinch,) = data["frictionless_pinch"]
     assert max(pinch["sim_force_swing_n"].values()) < 0.02 * max(pinch["sim_force_n"].values())
     assert comparison["linkage_swing_n"] == max(pinch["sim_force_swing_n"].values())
-    assert comparison["transmission_swing_n"] >= 0.0 and data["with_friction_max_swing_n"] >= 0.0
+    assert comparison["transmission_swing_n"] >= 0.0
+    # with μ = 0.5 on the posts the linkage's contact holds too (at ×30 inertia it ran a
+    # 5-step cycle), the pad having slid in along its arc: friction at its cone's edge,
+    # and the normal force 1/(1 + μ cot θ1) of the frictionless model's
+    (rubbing,) = data["with_friction_0_5"]
+    assert data["with_friction_max_swing_n"] < 0.02 * min(rubbing["sim_force_n"].values())
+    for f in ("r", "l"):
+        assert rubbing["sim_friction_n"][f] == pytest.approx(0.5 * rubbing["sim_force_n"][f], rel=0.02)
+        cone = 1.0 / (1.0 + 0.5 / math.tan(math.radians(rubbing["theta1_deg"])))
+        assert rubbing["sim_force_n"][f] == pytest.approx(cone * rubbing["model_force_n"], rel=0.02)
     assert "swing" in text
 
 

@@ -224,9 +224,9 @@ def test_parallel_pullout_ratios_against_the_paper():
     200 N: the axial ratio (friction alone, from which the blocks' μ was set) within
     ±15 % of the paper's and the normal force within 5 % of the set force. The radial
     ratio is printed: here a radial pull presses the pads harder through the locked
-    drive, and the two fidelities disagree on it (the linkage's pull-out grip chatters:
-    CHANGELOG, "the contact's chatter"). The linkage's locked drive is not the more
-    compliant one: it is about 3e4 N·m/rad at the crank, against this fidelity's 5e3."""
+    drive, and the two fidelities disagree on it (the CHANGELOG gives both). The
+    linkage's locked drive is not the more compliant one: it is about 3e4 N·m/rad at the
+    crank, against this fidelity's 5e3."""
     entry = parse_entry("gl-robot/ms-lstm/force-feedback")
     ratios: dict[str, list[float]] = {"radial": [], "axial": []}
     errors: list[float] = []
