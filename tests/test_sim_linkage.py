@@ -164,19 +164,11 @@ def test_a_transmission_finger_thrown_where_its_drive_cannot_reach_ends_the_tria
 def _distal_hold(stop_rows: str, friction: float) -> tuple[float, float]:
     """The right distal's contact force on the sliding posts at θ1 = 50°, 100 N set, at
     ``transmission``: its mean and its step-to-step spread over 0.1 s of the hold [N]."""
-    from glbench.sim.agreement import current_for_force
     from glbench.sim.settings import TRANSMISSION_SETTINGS
 
     settings = TRANSMISSION_SETTINGS.with_(stop_rows=stop_rows)
-    rig = pinch_rig(50.0, fidelity="transmission", friction=friction, settings=settings)
-    command = DriverCommand(speed_rpm=60.0, current_limit_a=current_for_force(50.0, 100.0, P))
-    rig.run(command, 2.0)
-    forces = []
-    for _ in range(round(0.1 / settings.timestep_s)):
-        rig.tick(command)
-        forces.append(rig.truth().contacts["r"]["distal"].normal_n)
-    rig.world.close()
-    return float(np.mean(forces)), float(np.std(forces))
+    pinch = measure_pinch(50.0, 100.0, settings=settings, fidelity="transmission", friction=friction, average_s=0.1)
+    return pinch.sim_force_n["r"], pinch.sim_force_swing_n["r"]
 
 
 def test_held_stop_rows_steady_the_pinch_and_friction_takes_its_cone_edge_share():
