@@ -204,6 +204,33 @@ def test_the_simulated_switch_angle_is_the_models():
         assert "predicted_switch_theta1_deg" not in r.figures  # the model estimator does not detect modes
 
 
+def test_a_mode_switch_closing_ends_once_decided(monkeypatch):
+    """The closing stops once the switch and the estimator's prediction are in: a longer
+    ``run_s`` changes nothing, and the closing ends well before either."""
+    from glbench.sim.world import World
+
+    steps: list[int] = []
+    close = World.close
+
+    def counted(self: World) -> None:
+        steps.append(self.steps)
+        close(self)
+
+    monkeypatch.setattr(World, "close", counted)
+    kind = KINDS["mode-switch"]
+    entry = parse_entry("gl-robot/ms/current-limit")
+    figures = []
+    for run_s in (3.0, 6.0):
+        params = kind.validate("t", {"theta1_deg": [40.0], "speed_rpm": [60.0], "run_s": run_s})
+        (point,) = kind.points(params, entry)
+        r = kind.run(params, point, 1, "transmission", entry)
+        assert r.outcome == "success" and "predicted_switch_theta1_deg" in r.figures, r
+        figures.append(r.figures)
+    assert figures[0] == figures[1]
+    # the world's steps (its set-up's among them) against the 3 s closing's 6000 at 0.5 ms
+    assert steps[0] == steps[1] < 0.6 * round(3.0 / 5.0e-4), steps
+
+
 def test_mode_switch_runs_on_gl_robot_only():
     kind = KINDS["mode-switch"]
     params = kind.validate("t", {"family": "held_out", "theta1_deg": [31.0]})

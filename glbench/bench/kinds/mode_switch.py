@@ -19,6 +19,8 @@ class ModeSwitch:
     critical angle. Figures: the model's angle, the simulated one and their difference
     (the model against the physics), and — for an estimator that reports the grasp
     mode — its predicted angle (θ1 when it first says ``enveloping``) and its error.
+    The closing ends once those are in (the switch, and the prediction where the
+    estimator makes one), or after ``run_s``.
     GL-Robot only, on its reference entry and on every entry whose estimator reports a
     mode switch.
 
@@ -40,7 +42,7 @@ class ModeSwitch:
         # 200 N: below about 130 N the intermediate holds a case-2 cylinder alone, the
         # distal stays on its stop, and ms-lstm waits for it to turn in (TURN_IN_RAD)
         Param("set_force_n", "number", "N", "the controller's set force once the switch is past", 5.0, 300.0, 200.0),
-        Param("run_s", "number", "s", "how long each closing runs", 0.5, 10.0, 3.0),
+        Param("run_s", "number", "s", "how long each closing runs at most (it ends once decided)", 0.5, 10.0, 3.0),
     )  # fmt: skip
     """The parameters, declared once."""
 
@@ -80,7 +82,7 @@ class ModeSwitch:
         self, params: dict[str, Any], point: dict[str, Any], seed: int, fidelity: str, entry: Entry
     ) -> TrialOutcome:
         """One close onto a held cylinder."""
-        from glbench.bench.entries import make_controller, make_estimator
+        from glbench.bench.entries import ESTIMATORS, make_controller, make_estimator
         from glbench.errors import InvalidSimulation
         from glbench.grippers import gripper
         from glbench.objects import object_set
@@ -112,7 +114,12 @@ class ModeSwitch:
                         true_deg = math.degrees(truth.theta_rad["r"][0])
 
             loop.observers.append(observe)
-            loop.run(params["run_s"])
+            reports_mode = ESTIMATORS.get(entry.estimator).reports_mode
+
+            def decided(_: int) -> bool:  # the switch is in, and the prediction where one is made
+                return true_deg is not None and (predicted_deg is not None or not reports_mode)
+
+            loop.run(params["run_s"], until=decided)
         except InvalidSimulation as exc:
             return TrialOutcome("invalid_simulation", {"detail": str(exc)})
         finally:
