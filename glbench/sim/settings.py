@@ -48,7 +48,8 @@ class SimSettings:
     stops, contacts and the position-held nut together is not converged at 200 N grips:
     contacts drop out for single steps and the self-locking screw ratchets the grip up
     (a 200 N current-limit pinch at θ1 = 60° ends at 308 N with 300 iterations, 204 N
-    with 500)."""
+    with 500). Enveloping holds and stall-set grips still move at twice this
+    (``tests/test_fidelity_agreement.py``'s convergence study; the CHANGELOG)."""
     solver_residual_threshold: float = 1.0e-12
     """Never stop the iterations early: the default 1e-7 ends them before the loops close."""
     erp: float = 0.8
