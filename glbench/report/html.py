@@ -210,8 +210,9 @@ def _experiments(view: Any, traces: Sequence[Any] | None, clips: Mapping[str, tu
                     "fig6",
                     "Current while closing, parallel and enveloping (the paper's Fig. 6)",
                     "the driver's current while GL-Robot's headline entry closes in parallel mode and onto a "
-                    "graded cylinder (the run's own traces where it stored them with --traces; otherwise two "
-                    "closings simulated for this page at the run's seed and fidelity, as each panel's title says); "
+                    "graded cylinder (the run's own traces where it stored them with --traces, a mode-switch "
+                    "closing's ending once its switch was read; otherwise two closings simulated for this page "
+                    "at the run's seed and fidelity, as each panel's title says); "
                     "shaded: the estimator's enveloping ticks",
                     png(draw_switch_traces(traces)),
                 )
