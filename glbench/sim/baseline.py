@@ -367,9 +367,7 @@ class BaselineRig:
         """
         if self.obj is None:
             return [0.0] * len(FINGERS)
-        return finger_normals_n(
-            self.world.client, self.gripper.body, [[link] for link in self.gripper.pad_links], self.obj
-        )
+        return finger_normals_n(self.world, self.gripper.body, [[link] for link in self.gripper.pad_links], self.obj)
 
     def pad_normal_n(self) -> list[float]:
         """Each pad's total normal force on the object [N] (ground truth, right first)."""

@@ -214,7 +214,7 @@ class GripperRig:
         """
         if self.obj is None:
             return [0.0] * len(FINGERS)
-        return finger_normals_n(self.world.client, self.robot.body, self.robot.phalanx_links, self.obj)
+        return finger_normals_n(self.world, self.robot.body, self.robot.phalanx_links, self.obj)
 
     def run(self, command: DriverCommand, duration_s: float) -> DriverReading:
         """Hold ``command`` for ``duration_s``; returns the last reading."""

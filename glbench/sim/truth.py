@@ -17,6 +17,7 @@ import pybullet as pb
 from glbench.description.gl_robot import FINGERS
 from glbench.mechanism.params import PHALANX_NAMES, GraspMode
 from glbench.sim.gl_robot import GLRobotBody, Pose
+from glbench.sim.world import World
 
 __all__ = [
     "NO_CONTACT",
@@ -117,15 +118,23 @@ def contacts_on(client: int, body: int, links: Sequence[int], obj: int) -> list[
     return [_summed(by_link[link]) for link in links]
 
 
-def finger_normals_n(client: int, body: int, finger_links: Sequence[Sequence[int]], obj: int) -> list[float]:
+def finger_normals_n(world: World, body: int, finger_links: Sequence[Sequence[int]], obj: int) -> list[float]:
     """Each finger's total normal force [N] on body ``obj`` (ground truth), a finger
-    being ``body``'s links in ``finger_links``: from one contact query, the same sums
-    as :meth:`TruthSample.total_normal_n` of a full sample (for a protocol that watches
-    the grip force at every tick and needs nothing else).
+    being ``body``'s links in ``finger_links``: the same sums as
+    :meth:`TruthSample.total_normal_n` of a full sample (for a protocol that watches
+    the grip force at every tick and needs nothing else), from the contact points the
+    world's last step queried (:meth:`World.contact_points`) rather than a query of its
+    own. Those are the filtered query's points in the same order, each pair as the
+    engine stores it: ``body`` may be either side.
     """
     by_link = {link: 0.0 for links in finger_links for link in links}
-    for cp in pb.getContactPoints(bodyA=body, bodyB=obj, physicsClientId=client):
-        link = cp[3]
+    for cp in world.contact_points():
+        if cp[1] == body and cp[2] == obj:
+            link = cp[3]
+        elif cp[1] == obj and cp[2] == body:
+            link = cp[4]
+        else:
+            continue
         if link in by_link:
             by_link[link] += float(cp[9])
     return [float(sum(by_link[link] for link in links)) for links in finger_links]

@@ -10,6 +10,7 @@ import math
 import os
 from collections.abc import Callable
 from types import TracebackType
+from typing import Any
 
 import numpy as np
 import pybullet as pb
@@ -97,6 +98,7 @@ class World:
         self.steps = 0
         self._checks: list[Callable[[], None]] = []
         self._watched: list[int] = []
+        self._contacts: tuple[tuple[Any, ...], ...] = ()  # the last step's, from its own query
         self._closed = False
         c = self.client
         pb.resetSimulation(physicsClientId=c)
@@ -238,6 +240,13 @@ class World:
         """Run ``check`` after every step; it raises :class:`InvalidSimulation`."""
         self._checks.append(check)
 
+    def contact_points(self) -> tuple[tuple[Any, ...], ...]:
+        """Every contact point of the last step, as PyBullet's ``getContactPoints()``
+        gives them (empty before the first): the step's own query, which its health
+        check makes anyway. Every step goes through :meth:`step`, so it is current.
+        """
+        return self._contacts
+
     # --- time --------------------------------------------------------------------
     def step(self) -> None:
         """Advance one timestep and run the health checks.
@@ -266,7 +275,8 @@ class World:
                     "left_scene", f"body {body} is {math.hypot(*pos):.2f} m from the origin (> {r} m)"
                 )
         tol = self.settings.penetration_tolerance_m
-        for contact in pb.getContactPoints(physicsClientId=self.client):
+        self._contacts = pb.getContactPoints(physicsClientId=self.client)
+        for contact in self._contacts:
             if contact[8] < -tol:
                 raise InvalidSimulation(
                     "penetration",
