@@ -65,8 +65,8 @@ def test_the_contact_sums_are_the_numpy_references_to_the_bit():
 
 
 def test_one_contact_query_gives_each_links_and_each_fingers_sums():
-    """The grouped query of a full sample and the grip's per-finger normals are the
-    per-link query's sums, to the bit."""
+    """The grouped query of a full sample and the grip's per-finger and per-phalanx
+    normals are the per-link query's sums, to the bit."""
     from glbench.sim.truth import contacts_on, finger_normals_n
 
     rig = pinch_rig(50.0, fidelity="transmission", friction=0.5)
@@ -83,6 +83,8 @@ def test_one_contact_query_gives_each_links_and_each_fingers_sums():
             assert grouped == [contact_on(c, body, link, rig.obj) for link in links]
             truth = rig.truth()
             assert rig.finger_normals_n() == [truth.total_normal_n(f) for f in FINGERS]
+            assert rig.phalanx_normals_n() == [[truth.contacts[f][p].normal_n for p in PHALANX_NAMES] for f in FINGERS]
+            assert rig.switch_contact_n() == truth.switch_contact_n()
             # the world's contact list holds each pair one way round: read from either side
             seen_from_obj = pb.getContactPoints(bodyA=rig.obj, bodyB=body, physicsClientId=c)
             obj_links = sorted({cp[3] for cp in seen_from_obj})

@@ -143,7 +143,6 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
         ParameterError: if the object is not a graded cylinder.
     """
     from glbench.control.close import ForceFeedbackClose
-    from glbench.description.gl_robot import FINGERS
     from glbench.driver.types import DriverCommand, DriverReading
     from glbench.sensing.ms import MSEstimator
     from glbench.sim.fixtures import Holder
@@ -202,14 +201,11 @@ def generate_sequence(spec: SequenceSpec, fidelity: str = "transmission") -> dic
             encoder.append(reading.encoder_rad)
             velocity.append(reading.velocity_rad_s)
             if touch_index is None or contact_index is None:
-                truth = rig.truth()  # type: ignore[attr-defined]
-                if (
-                    touch_index is None
-                    and max(c.normal_n for f in FINGERS for c in truth.contacts[f].values()) > CONTACT_N
-                ):
+                normals = rig.phalanx_normals_n()  # type: ignore[attr-defined]
+                if touch_index is None and max(n for finger in normals for n in finger) > CONTACT_N:
                     touch_index = i
-                if truth.switch_contact_n() > CONTACT_N:
-                    contact_index, critical = i, float(truth.theta_rad["r"][0])
+                if max(n for finger in normals for n in finger[:2]) > CONTACT_N:  # a proximal or intermediate
+                    contact_index, critical = i, float(rig.truth().theta_rad["r"][0])  # type: ignore[attr-defined]
 
         loop.observers.append(record)
         loop.run(MAX_S, until=lambda i: touch_index is not None and (i - touch_index) * loop.dt_s >= POST_S)

@@ -101,10 +101,8 @@ def _close(bench: Any, label: str, force_n: float, speed_rpm: float) -> SwitchTr
             t.append(reading.t)
             current.append(reading.current_a)
             enveloping.append(loop.estimate is not None and loop.estimate.mode == "enveloping")
-            if true_switch is None:
-                truth = rig.truth()
-                if truth.switch_contact_n() > ModeSwitch.CONTACT_N:
-                    true_switch = reading.t
+            if true_switch is None and rig.switch_contact_n() > ModeSwitch.CONTACT_N:
+                true_switch = reading.t
 
         loop.observers.append(observe)
         loop.run(RUN_S)

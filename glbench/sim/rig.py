@@ -216,6 +216,24 @@ class GripperRig:
             return [0.0] * len(FINGERS)
         return finger_normals_n(self.world, self.robot.body, self.robot.phalanx_links, self.obj)
 
+    def phalanx_normals_n(self) -> list[list[float]]:
+        """Each phalanx's normal force on the object now [N], per finger (``FINGERS``,
+        then ``PHALANX_NAMES`` order; ground truth, scoring only; 0 without an object):
+        the ``normal_n`` of :meth:`truth`'s contacts, at a fraction of its cost.
+        """
+        fingers = self.robot.phalanx_links
+        if self.obj is None:
+            return [[0.0] * len(links) for links in fingers]
+        each = iter(finger_normals_n(self.world, self.robot.body, [[link] for ls in fingers for link in ls], self.obj))
+        return [[next(each) for _ in links] for links in fingers]
+
+    def switch_contact_n(self) -> float:
+        """:meth:`truth`'s ``switch_contact_n`` (the largest normal force a proximal or
+        intermediate phalanx puts on the object [N]; ground truth, scoring only), at a
+        fraction of its cost.
+        """
+        return max(n for finger in self.phalanx_normals_n() for n in finger[:2])
+
     def run(self, command: DriverCommand, duration_s: float) -> DriverReading:
         """Hold ``command`` for ``duration_s``; returns the last reading."""
         reading = self.read()

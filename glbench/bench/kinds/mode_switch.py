@@ -108,10 +108,8 @@ class ModeSwitch:
                 assert estimate is not None
                 if predicted_deg is None and estimate.mode == "enveloping" and estimate.theta1_rad is not None:
                     predicted_deg = math.degrees(estimate.theta1_rad)
-                if true_deg is None:
-                    truth = rig.truth()  # type: ignore[attr-defined]
-                    if truth.switch_contact_n() > self.CONTACT_N:
-                        true_deg = math.degrees(truth.theta_rad["r"][0])
+                if true_deg is None and rig.switch_contact_n() > self.CONTACT_N:  # type: ignore[attr-defined]
+                    true_deg = math.degrees(rig.truth().theta_rad["r"][0])  # type: ignore[attr-defined]
 
             loop.observers.append(observe)
             reports_mode = ESTIMATORS.get(entry.estimator).reports_mode
