@@ -126,3 +126,28 @@ def test_force_feedback_on_ms_lstm_wraps_a_held_out_cylinder_at_the_set_force(th
         bench.rig.world.close()
     assert result.measured_force_n == pytest.approx(150.0, rel=WRAP_TOLERANCE)
     assert result.estimated_force_n == pytest.approx(result.measured_force_n, rel=WRAP_TOLERANCE)
+
+
+EARLY_SWITCH_SEED = 1776801067
+"""A 50 N pinch at θ1 = 40° (60 rpm) whose current noise lets the LSTM confirm a switch
+12 ms after the contact, 40 ms before the MS statistics see the surge (the seed of a
+``squeeze-parallel`` trial that ran away to the current ceiling, 357 N, while the switch
+waited for its turn-in)."""
+
+
+def test_a_switch_waiting_for_its_turn_in_leaves_the_pinch_estimated():
+    entry = parse_entry("gl-robot/ms-lstm/force-feedback")
+    bench = squeeze_bench(
+        "gl-robot", theta1_deg=40.0, gap_m=None, speed=60.0, fidelity="transmission", seed=EARLY_SWITCH_SEED
+    )
+    estimator = _Modes(make_estimator(entry, bench.setup, bench.sensor_force_n))
+    controller = make_controller(entry, estimator, 50.0, 60.0)
+    try:  # the close stops at about 0.9 s (the runaway reached the ceiling at 1.5 s)
+        result = run_squeeze(bench, estimator, controller, settle_s=1.8, average_s=0.3)
+    finally:
+        bench.rig.world.close()
+    inner = estimator.inner
+    assert inner.detector.switch is not None and inner.contact_t is not None
+    assert inner.detector.switch.t < inner.contact_t  # the LSTM's switch came first
+    assert result.measured_force_n == pytest.approx(50.0, rel=FORCE_FEEDBACK_TOLERANCE)
+    assert estimator.modes == {"parallel"}  # never believed: the distal did not turn in

@@ -15,6 +15,8 @@ Per tick:
    there. A switch on the intermediate (case 2) is believed once the distal has turned
    in (:data:`TURN_IN_RAD`): a block pinched between the distal pads has the same
    geometry at the contact, but there the motor stalls with the distal on its stop.
+   Until then the grasp is estimated as parallel, and the MS statistics still watch for
+   the surge: the LSTM may confirm a pinch's "switch" before they see its contact.
 
 The force (one finger's summed normal force on the object, as the cylinder dynamometer
 of the paper's multi-point set-up, Fig. 10-D, reads it):
@@ -557,7 +559,9 @@ class MSLSTMEstimator:
         """One tick (see the module's docs)."""
         feat = self.features.update(reading)
         f = feat.filtered
-        if self.contact_theta1_rad is None and self._enveloping is None and self.statistics.update(f.t, f.current_a):
+        # a switch not yet believed may be a pinch's: the statistics still watch for its contact
+        believed = self._enveloping is not None and self._turned_in
+        if self.contact_theta1_rad is None and not believed and self.statistics.update(f.t, f.current_a):
             self.contact_theta1_rad, self.contact_t = self.path.theta1(f.encoder_rad), f.t
         if self.detector.switch is None:
             self.detector.update(f.t, feat.values[: self._inputs], f.encoder_rad, self.contact_t)
