@@ -397,3 +397,23 @@ def test_the_wrap_s_friction_opposes_each_pad_s_slide_and_lowers_the_force():
             EnvelopingForce(t1, 2.0 * where.radius_m, at_switch, friction=bad)
         with pytest.raises(ParameterError, match=r"setup\.friction"):
             GraspSetup(0.1, None, bad)
+
+
+def test_before_the_turn_in_the_first_contact_creeps_with_its_friction():
+    """A case-2 switch not yet believed reads the parallel statics times the creep
+    factor: the wrap's statics with the distal off the object, with the set-up's
+    friction over without it. On the parallel path the first contact creeps on as θ1
+    closes, at tangential over normal speed cot θ1, so friction at its cone's edge
+    leaves 1/(1 + μ·cot θ1) of the force; frictionless, all of it."""
+    from glbench.mechanism.kinematics import crank_angle
+    from glbench.objects.family import placement
+    from glbench.sensing.ms_lstm import EnvelopingForce
+
+    for deg in (36, 45, 60):
+        where = placement(deg)
+        t1 = where.switch_theta1_rad
+        at_switch = float(crank_angle(P, t1, P.alpha_parallel_rad - t1, 0.0))
+        assert EnvelopingForce(t1, 2.0 * where.radius_m, at_switch).creep_factor == 1.0
+        for mu in (0.3, 0.5, 0.9):
+            creeping = EnvelopingForce(t1, 2.0 * where.radius_m, at_switch, friction=mu)
+            assert creeping.creep_factor == pytest.approx(1.0 / (1.0 + mu / math.tan(t1)), rel=1e-6)

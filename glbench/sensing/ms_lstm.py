@@ -15,8 +15,8 @@ Per tick:
    there. A switch on the intermediate (case 2) is believed once the distal has turned
    in (:data:`TURN_IN_RAD`): a block pinched between the distal pads has the same
    geometry at the contact, but there the motor stalls with the distal on its stop.
-   Until then the grasp is estimated as parallel, and the MS statistics still watch for
-   the surge: the LSTM may confirm a pinch's "switch" before they see its contact.
+   Until then the mode stays parallel, and the MS statistics still watch for the
+   surge: the LSTM may confirm a pinch's "switch" before they see its contact.
 
 The force (one finger's summed normal force on the object, as the cylinder dynamometer
 of the paper's multi-point set-up, Fig. 10-D, reads it):
@@ -25,6 +25,12 @@ of the paper's multi-point set-up, Fig. 10-D, reads it):
 * surge, parallel: Eq. 34 in parallel mode at the present θ1 from the encoder with τa
   from the current (:class:`~glbench.sensing.model.ForceLine`, as ``model`` and ``ms``
   at a fixed θ1; the pads of a compliant object keep closing after the contact);
+* surge and a switch not yet believed: the parallel statics as above, times what the
+  set-up's friction leaves of the first phalanx's force as it creeps on with θ1
+  closing (:attr:`EnvelopingForce.creep_factor`; 1 where the set-up states none). The
+  wrap's statics with the distal off the object has that friction; frictionless and
+  with the distal on its stop, it is the parallel statics at the switch angle (the
+  intermediate pads stand on the distal pads' line and move with them);
 * enveloping: θ1 fixed at the compensated switch angle, θ2 on the rocker plate's stop
   and θ3 from the actuator position (the crank angle from the encoder through the
   lead screw and slider-crank, then the actuation loop closed with θ1, θ2 locked:
@@ -400,7 +406,8 @@ class EnvelopingForce:
             out = constrained_contact_forces(params, tau_a, t1, t2, theta3, k, both, (Stop.PARALLELOGRAM,), mu)
             return np.asarray(out.forces_n[..., [first - 1, 2]])
 
-        def turning(tau_a: np.ndarray) -> np.ndarray:  # the distal off the object, θ3 held where the loop puts it
+        def turning(tau_a: np.ndarray, mu: np.ndarray | None = mu) -> np.ndarray:
+            # the distal off the object, θ3 held where the loop puts it
             stops = (Stop.PARALLELOGRAM, Stop.THETA3_HELD)
             return np.asarray(
                 constrained_contact_forces(params, tau_a, t1, t2, theta3, k, alone, stops, mu).forces_n[..., first - 1]
@@ -409,6 +416,14 @@ class EnvelopingForce:
         self.offset_n, self.slope_n_per_a = affine(lambda tau: wrapped(tau).sum(axis=-1))
         self._distal = affine(lambda tau: wrapped(tau)[..., 1])
         self._turning = affine(turning)
+        self.creep_factor = 1.0
+        """What the set-up's friction leaves of the first phalanx's force (1 where it states
+        none) as the contact creeps on with θ1 closing (:data:`FRICTION_SLIP`), its friction
+        at the edge of its cone: the wrap's statics with the distal off the object, with
+        the friction over without it (on the parallel path, 1/(1 + μ·cot θ1))."""
+        if mu is not None:
+            without = affine(lambda tau: turning(tau, None))
+            self.creep_factor = float(self._turning[1][0] / without[1][0])
 
     @staticmethod
     def _friction(
@@ -586,7 +601,10 @@ class MSLSTMEstimator:
             return Estimate(reading.t, 0.0, mode="parallel", theta1_rad=theta1)
         # parallel: the statics at the present θ1 (a compliant object lets the pads close on)
         self._line = force_line_near(self._line, theta1, self.params, self.motor)
-        return Estimate(reading.t, self._line.force_n(f.current_a), mode="parallel", theta1_rad=theta1)
+        force = self._line.force_n(f.current_a)
+        if self._enveloping is not None:  # a switch not yet believed: the first contact creeps
+            force *= self._enveloping.creep_factor
+        return Estimate(reading.t, force, mode="parallel", theta1_rad=theta1)
 
     def current_for_force(self, force_n: float) -> float:
         """The model's current for ``force_n`` at the set-up's θ1 (parallel mode)."""
