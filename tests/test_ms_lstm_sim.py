@@ -151,3 +151,22 @@ def test_a_switch_waiting_for_its_turn_in_leaves_the_pinch_estimated():
     assert inner.detector.switch.t < inner.contact_t  # the LSTM's switch came first
     assert result.measured_force_n == pytest.approx(50.0, rel=FORCE_FEEDBACK_TOLERANCE)
     assert estimator.modes == {"parallel"}  # never believed: the distal did not turn in
+
+
+def test_a_wrap_not_yet_believed_reads_its_first_contact_s_friction():
+    """At 100 N on the 40° cylinder the intermediate alone carries most of the set force
+    before the distal has turned in. Until the wrap is believed the estimate takes in
+    the first contact's creeping friction, so the close goes on through the turn-in to
+    the set force (read without it, the close stopped with the dynamometer at 62 N).
+    5 s, as the family's squeeze runs."""
+    entry = parse_entry("gl-robot/ms-lstm/force-feedback")
+    bench = enveloping_bench(40, 60.0, "transmission", seed=3)
+    estimator = _Modes(make_estimator(entry, bench.setup, bench.sensor_force_n))
+    controller = make_controller(entry, estimator, 100.0, bench.speed_rpm)
+    try:
+        result = run_squeeze(bench, estimator, controller, settle_s=5.0, average_s=0.5)
+    finally:
+        bench.rig.world.close()
+    assert estimator.inner.detector.switch is not None
+    assert result.measured_force_n == pytest.approx(100.0, rel=WRAP_TOLERANCE)
+    assert result.estimated_force_n == pytest.approx(result.measured_force_n, rel=WRAP_TOLERANCE)
