@@ -62,3 +62,18 @@ def tiny_squeeze(folder, name: str):
     path = folder / f"{name}.toml"
     path.write_text(TINY_SQUEEZE.format(name=name))
     return load_task(str(path))
+
+
+class ModesSaid:
+    """An estimator that notes every mode it says (the one it wraps does the work)."""
+
+    def __init__(self, inner):
+        self.inner, self.modes = inner, set()
+
+    def __getattr__(self, name):
+        return getattr(self.inner, name)
+
+    def update(self, reading):
+        estimate = self.inner.update(reading)
+        self.modes.add(estimate.mode)
+        return estimate

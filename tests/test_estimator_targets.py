@@ -21,7 +21,7 @@ from __future__ import annotations
 import dataclasses
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
-from typing import Any, ClassVar
+from typing import Any
 
 import pytest
 
@@ -29,6 +29,7 @@ from glbench.bench import entries as entries_module
 from glbench.bench.kinds import KINDS
 from glbench.bench.runner import expand
 from glbench.bench.spec import load_suite
+from tests.conftest import ModesSaid
 
 ENTRY = "gl-robot/ms-lstm/force-feedback"
 TARGETS = {
@@ -45,34 +46,21 @@ PINCHES = tuple(t for t in TARGETS if t.startswith("squeeze-parallel"))
 """The tasks where a mode other than parallel is a false switch."""
 
 
-class _Modes:
-    """The entry's estimator, noting the modes it says."""
-
-    said: ClassVar[set[str | None]] = set()
-    """The modes said in this process's trial (each trial runs alone in its worker)."""
-
-    def __init__(self, inner: Any) -> None:
-        self.inner = inner
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(self.inner, name)
-
-    def update(self, reading: Any) -> Any:
-        estimate = self.inner.update(reading)
-        _Modes.said.add(estimate.mode)
-        return estimate
-
-
 def _trial(args: tuple[str, str, dict, dict, int]) -> tuple[str, dict, str, dict, set]:
     task, kind, params, point, seed = args
     make = entries_module.make_estimator
-    _Modes.said = set()
-    entries_module.make_estimator = lambda *a, **k: _Modes(make(*a, **k))  # type: ignore[assignment]
+    made: list[ModesSaid] = []
+
+    def noted(*a: Any, **k: Any) -> ModesSaid:  # the entry's estimator, noting its modes
+        made.append(ModesSaid(make(*a, **k)))
+        return made[-1]
+
+    entries_module.make_estimator = noted  # type: ignore[assignment]
     try:
         r = KINDS[kind].run(params, point, seed, "transmission", entries_module.parse_entry(ENTRY))
     finally:
         entries_module.make_estimator = make
-    return task, point, r.outcome, r.figures, set(_Modes.said)
+    return task, point, r.outcome, r.figures, set().union(*(m.modes for m in made))
 
 
 @pytest.mark.slow

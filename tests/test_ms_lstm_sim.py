@@ -15,6 +15,7 @@ from glbench.sensing.ms import MSEstimator
 from glbench.sensing.ms_lstm import DEFAULT_MODEL_PATH, MSLSTMEstimator, load_model
 from glbench.trials.pull import enveloping_bench
 from glbench.trials.squeeze import run_squeeze, squeeze_bench
+from tests.conftest import ModesSaid
 
 HELD_OUT = [("enveloping", 35, 65.0), ("enveloping", 47, 65.0), ("enveloping", 57, 65.0)]
 """Held-out cylinders (the odd switch angles) at a held-out speed (65 rpm)."""
@@ -76,27 +77,12 @@ FORCE_FEEDBACK_TOLERANCE = 0.05
 (measured: within 2.1 % at θ1 = 45° and 55°, 50–200 N)."""
 
 
-class _Modes:
-    """An estimator that notes the modes it says."""
-
-    def __init__(self, inner):
-        self.inner, self.modes = inner, set()
-
-    def __getattr__(self, name):
-        return getattr(self.inner, name)
-
-    def update(self, reading):
-        estimate = self.inner.update(reading)
-        self.modes.add(estimate.mode)
-        return estimate
-
-
 @pytest.mark.parametrize("theta1_deg", [45.0, 55.0])
 @pytest.mark.parametrize("set_force_n", [50.0, 125.0, 200.0])
 def test_force_feedback_on_ms_lstm_lands_on_the_set_force(theta1_deg, set_force_n):
     entry = parse_entry("gl-robot/ms-lstm/force-feedback")
     bench = squeeze_bench("gl-robot", theta1_deg=theta1_deg, gap_m=None, speed=60.0, fidelity="transmission", seed=3)
-    estimator = _Modes(make_estimator(entry, bench.setup, bench.sensor_force_n))
+    estimator = ModesSaid(make_estimator(entry, bench.setup, bench.sensor_force_n))
     controller = make_controller(entry, estimator, set_force_n, 60.0)
     try:
         result = run_squeeze(bench, estimator, controller, settle_s=3.0, average_s=0.5)
@@ -140,7 +126,7 @@ def test_a_switch_waiting_for_its_turn_in_leaves_the_pinch_estimated():
     bench = squeeze_bench(
         "gl-robot", theta1_deg=40.0, gap_m=None, speed=60.0, fidelity="transmission", seed=EARLY_SWITCH_SEED
     )
-    estimator = _Modes(make_estimator(entry, bench.setup, bench.sensor_force_n))
+    estimator = ModesSaid(make_estimator(entry, bench.setup, bench.sensor_force_n))
     controller = make_controller(entry, estimator, 50.0, 60.0)
     try:  # the close stops at about 0.9 s (the runaway reached the ceiling at 1.5 s)
         result = run_squeeze(bench, estimator, controller, settle_s=1.8, average_s=0.3)
@@ -161,7 +147,7 @@ def test_a_wrap_not_yet_believed_reads_its_first_contact_s_friction():
     5 s, as the family's squeeze runs."""
     entry = parse_entry("gl-robot/ms-lstm/force-feedback")
     bench = enveloping_bench(40, 60.0, "transmission", seed=3)
-    estimator = _Modes(make_estimator(entry, bench.setup, bench.sensor_force_n))
+    estimator = ModesSaid(make_estimator(entry, bench.setup, bench.sensor_force_n))
     controller = make_controller(entry, estimator, 100.0, bench.speed_rpm)
     try:
         result = run_squeeze(bench, estimator, controller, settle_s=5.0, average_s=0.5)
