@@ -575,8 +575,7 @@ class MSLSTMEstimator:
         feat = self.features.update(reading)
         f = feat.filtered
         # a switch not yet believed may be a pinch's: the statistics still watch for its contact
-        believed = self._enveloping is not None and self._turned_in
-        if self.contact_theta1_rad is None and not believed and self.statistics.update(f.t, f.current_a):
+        if self.contact_theta1_rad is None and not self._turned_in and self.statistics.update(f.t, f.current_a):
             self.contact_theta1_rad, self.contact_t = self.path.theta1(f.encoder_rad), f.t
         if self.detector.switch is None:
             self.detector.update(f.t, feat.values[: self._inputs], f.encoder_rad, self.contact_t)
