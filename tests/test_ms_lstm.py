@@ -417,3 +417,31 @@ def test_before_the_turn_in_the_first_contact_creeps_with_its_friction():
         for mu in (0.3, 0.5, 0.9):
             creeping = EnvelopingForce(t1, 2.0 * where.radius_m, at_switch, friction=mu)
             assert creeping.creep_factor == pytest.approx(1.0 / (1.0 + mu / math.tan(t1)), rel=1e-6)
+
+
+def test_a_pinch_s_pads_slide_on_with_their_friction_at_the_edge_of_its_cone():
+    """The parallel statics with the face's friction: the pads slide along the face as θ1
+    closes on, so every force, the springs' share and the drive's, is the frictionless
+    one over 1 + μ·cot θ1; the estimator's line and its current for a force follow."""
+    from glbench.mechanism.envelope import parallel_force
+    from glbench.mechanism.workspace import parallel_gap
+    from glbench.sensing.model import ForceLine
+    from glbench.sensing.ms_lstm import MSLSTMEstimator
+
+    for deg in (40.0, 50.0, 60.0):
+        t1 = math.radians(deg)
+        assert parallel_force(P, t1, 0.0) > 0.0  # the springs' share
+        for mu in (0.3, 0.9):
+            factor = 1.0 / (1.0 + mu / math.tan(t1))
+            for tau in (0.0, 1.0, 12.0):
+                assert parallel_force(P, t1, tau, friction=mu) == pytest.approx(factor * parallel_force(P, t1, tau))
+            line, frictionless = ForceLine(t1, friction=mu), ForceLine(t1)
+            assert line.friction_factor == pytest.approx(factor)
+            assert line.force_n(2.0) == pytest.approx(factor * frictionless.force_n(2.0))
+            assert line.frictionless_n(2.0) == frictionless.force_n(2.0)
+            setup = GraspSetup(float(parallel_gap(P, t1)), friction=mu)
+            told, untold = MSLSTMEstimator(setup), MSLSTMEstimator(GraspSetup(setup.gap_m))
+            current = told.current_for_force(100.0)
+            assert current > untold.current_for_force(100.0)
+            assert line.force_n(current) == pytest.approx(100.0, rel=1e-3)
+        assert ForceLine(t1, friction=0.0).friction_factor == 1.0

@@ -114,10 +114,10 @@ def test_force_feedback_on_ms_lstm_wraps_a_held_out_cylinder_at_the_set_force(th
     assert result.estimated_force_n == pytest.approx(result.measured_force_n, rel=WRAP_TOLERANCE)
 
 
-EARLY_SWITCH_SEED = 1776801067
-"""A 50 N pinch at θ1 = 40° (60 rpm) whose current noise lets the LSTM confirm a switch
-12 ms after the contact, 40 ms before the MS statistics see the surge (the seed of a
-``squeeze-parallel`` trial that ran away to the current ceiling, 357 N, while the switch
+EARLY_SWITCH_SEED = 0
+"""A 50 N pinch at θ1 = 40° (60 rpm) whose LSTM confirms a switch 38 ms before the MS
+statistics see the surge, as it does in 160 of the first 300 seeds (a ``squeeze-parallel``
+trial with such a switch had run away to the current ceiling, 357 N, while the switch
 waited for its turn-in)."""
 
 
@@ -156,3 +156,37 @@ def test_a_wrap_not_yet_believed_reads_its_first_contact_s_friction():
     assert estimator.inner.detector.switch is not None
     assert result.measured_force_n == pytest.approx(100.0, rel=WRAP_TOLERANCE)
     assert result.estimated_force_n == pytest.approx(result.measured_force_n, rel=WRAP_TOLERANCE)
+
+
+FRICTION_TOLERANCE = 0.03
+"""Issue 16's target for a pinch on a face with friction: within 3 % of the set force."""
+
+
+@pytest.mark.parametrize("friction", [0.3, 0.9])
+def test_a_pinch_on_a_face_with_friction_lands_on_the_set_force_and_holds_it(friction):
+    """The sensor's faces have friction, which the set-up states. The pads slide along
+    them as the grip builds, so the estimate takes the friction in at its cone's edge,
+    and force feedback stops at the set force. With the nut standing the grip then holds:
+    at ``transmission`` with Bullet's lapsing θ3 stop rows it had grown by up to 54 % in
+    the hold."""
+    from glbench.trials.loop import ControlLoop
+
+    entry = parse_entry("gl-robot/ms-lstm/force-feedback")
+    bench = squeeze_bench(
+        "gl-robot", theta1_deg=45.0, gap_m=None, speed=60.0, fidelity="transmission", seed=3, sensor_friction=friction
+    )
+    assert bench.setup.friction == friction
+    estimator = ModesSaid(make_estimator(entry, bench.setup, bench.sensor_force_n))
+    controller = make_controller(entry, estimator, 150.0, 60.0)
+    loop = ControlLoop(bench.rig, estimator, controller)
+    try:
+        loop.run(3.0, until=lambda _: controller.holding)
+        at_stop = bench.sensor_force_n()
+        loop.run(1.0)
+        held = bench.sensor_force_n()
+    finally:
+        bench.rig.world.close()
+    assert controller.holding
+    assert at_stop == pytest.approx(150.0, rel=FRICTION_TOLERANCE)
+    assert held == pytest.approx(at_stop, rel=0.01)
+    assert estimator.modes == {"parallel"}

@@ -25,7 +25,7 @@ from glbench.mechanism.closing import ClosingResult, Polygon, close_on, grasp_st
 from glbench.mechanism.drive import actuator_torque, max_output_torque
 from glbench.mechanism.kinematics import crank_angle, nut_position, parallel_joints
 from glbench.mechanism.params import GLRobotParams
-from glbench.mechanism.statics import constrained_contact_forces
+from glbench.mechanism.statics import constrained_contact_forces, tangential_jacobian
 from glbench.mechanism.validation import parallel_theta1_range, transmission_angles
 from glbench.mechanism.workspace import crank_travel, pad_faces, parallel_gap, parallel_path, reachable_set
 
@@ -34,6 +34,7 @@ __all__ = [
     "CUBE_SIDE_M",
     "FORCE_POSES_DEG",
     "MIN_PEAK_NORMAL_FORCE_N",
+    "PARALLEL_SLIDE",
     "SET_FORCES_N",
     "DesignReport",
     "PosePerformance",
@@ -61,14 +62,31 @@ CLEARANCE_M = 1.0e-3
 _DEG = math.pi / 180.0
 
 
-def parallel_force(params: GLRobotParams, theta1_rad: float, tau_a_nm: float, arm_m: float | None = None) -> float:
+PARALLEL_SLIDE = (1.0, -1.0, 0.0)
+"""The joint motion (θ̇1, θ̇2, θ̇3) of a parallel pinch closing on: θ1 turns, θ2 against it on
+the parallelogram stop, θ3 on its stop. A pad on a face slides along it as it loads."""
+
+
+def parallel_force(
+    params: GLRobotParams, theta1_rad: float, tau_a_nm: float, arm_m: float | None = None, friction: float = 0.0
+) -> float:
     """Normal force [N] of a parallel (case-1) pinch on the distal pad at ``arm_m``
     (default L3/2, the force-sensor protocol) for crank torque τa.
+
+    ``friction`` (0: frictionless, Eq. 34) is the pad's Coulomb friction on the face it
+    presses. Closing on, the pad slides along the face (:data:`PARALLEL_SLIDE`), so its
+    friction stands at the edge of its cone against the slide: the drive's work goes into
+    N·δn + μN·δt, with δt/δn = cot θ1 at the midpoint, and the force is the frictionless
+    one over 1 + μ·cot θ1 (the same factor on the springs' share and the drive's).
     """
     t2, t3 = parallel_joints(params, theta1_rad)
     k = np.array([0.0, 0.0, 0.5 * params.l3_m if arm_m is None else arm_m])
+    mu = None
+    if friction != 0.0:
+        slide = float(tangential_jacobian(params, theta1_rad, t2, t3, k)[2] @ np.asarray(PARALLEL_SLIDE))
+        mu = np.array([0.0, 0.0, friction * math.copysign(1.0, slide)])
     r = constrained_contact_forces(
-        params, tau_a_nm, theta1_rad, t2, t3, k, (False, False, True), ("parallelogram", "theta3_min")
+        params, tau_a_nm, theta1_rad, t2, t3, k, (False, False, True), ("parallelogram", "theta3_min"), mu
     )
     return float(r.forces_n[2])
 

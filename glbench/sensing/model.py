@@ -12,6 +12,7 @@ from glbench.driver.motor import DEFAULT_MOTOR, MotorParams
 from glbench.driver.stall import model_current_for_force
 from glbench.driver.types import DriverReading
 from glbench.mechanism import DEFAULT_PARAMS, GLRobotParams
+from glbench.mechanism.envelope import parallel_force
 from glbench.mechanism.validation import parallel_theta1_range
 from glbench.mechanism.workspace import parallel_gap
 from glbench.sensing.base import Estimate, GraspSetup, LowPass
@@ -24,23 +25,43 @@ class ForceLine:
     """The model's pinch force as a function of the current at one θ1: Eq. 34 in parallel
     mode is affine in τa, and τa in the current, so two points of
     :func:`model_current_for_force` define it.
+
+    With ``friction`` (the set-up's, on the face the pads press), the pads slide on along
+    the face as the grip builds, and their friction at the edge of its cone takes its
+    share of the drive's work: every force is the frictionless one times
+    :attr:`friction_factor` (:func:`glbench.mechanism.envelope.parallel_force`).
     """
 
     def __init__(
-        self, theta1_rad: float, params: GLRobotParams = DEFAULT_PARAMS, motor: MotorParams = DEFAULT_MOTOR
+        self,
+        theta1_rad: float,
+        params: GLRobotParams = DEFAULT_PARAMS,
+        motor: MotorParams = DEFAULT_MOTOR,
+        friction: float = 0.0,
     ) -> None:
         self.theta1_rad = theta1_rad
+        self.friction = friction
         self._i0 = model_current_for_force(theta1_rad, 0.0, params, motor)
         self._a_per_100n = model_current_for_force(theta1_rad, 100.0, params, motor) - self._i0
+        self.friction_factor = 1.0
+        """The force with the pads' friction over the frictionless one (1 without friction)."""
+        if friction != 0.0:
+            self.friction_factor = parallel_force(params, theta1_rad, 1.0, friction=friction) / parallel_force(
+                params, theta1_rad, 1.0
+            )
 
     @property
     def a_per_n(self) -> float:
         """The current the force takes per newton [A/N]."""
-        return self._a_per_100n / 100.0
+        return self._a_per_100n / (100.0 * self.friction_factor)
+
+    def frictionless_n(self, current_a: float) -> float:
+        """The force [N] the current makes with frictionless pads (Eq. 34), never below 0."""
+        return max(0.0, 100.0 * (current_a - self._i0) / self._a_per_100n)
 
     def force_n(self, current_a: float) -> float:
         """The force [N] the current makes, never below 0."""
-        return max(0.0, 100.0 * (current_a - self._i0) / self._a_per_100n)
+        return self.friction_factor * self.frictionless_n(current_a)
 
 
 LINE_STEP_RAD = math.radians(0.1)
@@ -53,12 +74,13 @@ def force_line_near(
     theta1_rad: float,
     params: GLRobotParams = DEFAULT_PARAMS,
     motor: MotorParams = DEFAULT_MOTOR,
+    friction: float = 0.0,
 ) -> ForceLine:
-    """``line`` if it was drawn within :data:`LINE_STEP_RAD` of ``theta1_rad``, else a new
-    one there.
+    """``line`` if it was drawn within :data:`LINE_STEP_RAD` of ``theta1_rad`` with
+    ``friction``, else a new one there.
     """
-    if line is None or abs(theta1_rad - line.theta1_rad) > LINE_STEP_RAD:
-        return ForceLine(theta1_rad, params, motor)
+    if line is None or abs(theta1_rad - line.theta1_rad) > LINE_STEP_RAD or line.friction != friction:
+        return ForceLine(theta1_rad, params, motor, friction)
     return line
 
 

@@ -554,6 +554,7 @@ class MSLSTMEstimator:
         self.setup = setup
         self.params, self.motor = params, motor
         self._setup_theta1 = theta1_for_gap(params, setup.gap_m)
+        self._setup_line = ForceLine(self._setup_theta1, params, motor, setup.friction)
         start = setup.start_theta1_rad if setup.start_theta1_rad is not None else self._setup_theta1
         self.path = ParallelPath(params, start)
         self._crank = _CrankFromEncoder(params, self.path)
@@ -598,13 +599,18 @@ class MSLSTMEstimator:
         theta1 = self.path.theta1(f.encoder_rad)
         if self.contact_theta1_rad is None:
             return Estimate(reading.t, 0.0, mode="parallel", theta1_rad=theta1)
-        # parallel: the statics at the present θ1 (a compliant object lets the pads close on)
-        self._line = force_line_near(self._line, theta1, self.params, self.motor)
-        force = self._line.force_n(f.current_a)
-        if self._enveloping is not None:  # a switch not yet believed: the first contact creeps
-            force *= self._enveloping.creep_factor
+        # parallel: the statics at the present θ1 (a compliant object lets the pads close on),
+        # the pads sliding on along the object's face with the set-up's friction
+        self._line = force_line_near(self._line, theta1, self.params, self.motor, self.setup.friction)
+        if self._enveloping is None:
+            force = self._line.force_n(f.current_a)
+        else:  # a switch not yet believed: the first contact creeps, with its own friction
+            force = self._line.frictionless_n(f.current_a) * self._enveloping.creep_factor
         return Estimate(reading.t, force, mode="parallel", theta1_rad=theta1)
 
     def current_for_force(self, force_n: float) -> float:
-        """The model's current for ``force_n`` at the set-up's θ1 (parallel mode)."""
-        return max(0.0, model_current_for_force(self._setup_theta1, force_n, self.params, self.motor))
+        """The model's current for ``force_n`` at the set-up's θ1 (parallel mode, the pads
+        sliding on with the set-up's friction).
+        """
+        frictionless_n = force_n / self._setup_line.friction_factor
+        return max(0.0, model_current_for_force(self._setup_theta1, frictionless_n, self.params, self.motor))

@@ -14,8 +14,10 @@ from __future__ import annotations
 import json
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pybullet as pb
@@ -102,9 +104,13 @@ class HeldStops:
         self._upper = [float(i[9]) for i in info]
         self._lower = list(self.stops)  # the limits set now
 
-    def apply(self) -> None:
-        """Set each joint's lower limit for the next step."""
-        states = pb.getJointStates(self.body, self.joints, physicsClientId=self._c)
+    def apply(self, states: Sequence[Sequence[Any]] | None = None) -> None:
+        """Set each joint's lower limit for the next step, from the joints' states now
+        (PyBullet's ``getJointStates`` of :attr:`joints`, in their order; queried here
+        when not given).
+        """
+        if states is None:
+            states = pb.getJointStates(self.body, self.joints, physicsClientId=self._c)
         for i, (stop, state) in enumerate(zip(self.stops, states, strict=True)):
             q, v = state[0], state[1]
             if stop - self.DEEP_RAD <= q < stop:

@@ -112,8 +112,9 @@ class SimSettings:
     speed), so a loaded stop that its error correction lifts just clear lets go, and the
     load drives the joint through it again: the contact force swings from step to step
     (``glbench validate``'s swing). ``held``: the limit follows a joint that rests on its
-    stop, so that the row keeps acting. Not the default: the sensing sets, the model and
-    the calibrations were made with ``bullet``, and it moves every friction figure."""
+    stop, so that the row keeps acting. ``linkage`` keeps ``bullet``: there ``held`` does
+    not steady the closed chain's friction pinch, and its ×50 inertia does (the
+    CHANGELOG); ``transmission`` holds its stops (``TRANSMISSION_SETTINGS``)."""
 
     def __post_init__(self) -> None:
         for name in ("timestep_s", "inertia_inflation", "loop_drift_tolerance_m", "penetration_tolerance_m"):
@@ -146,12 +147,17 @@ TRANSMISSION_SETTINGS = SimSettings(
     inertia_inflation=100.0,
     stop_stiffness_nm_per_rad=5.0e3,
     stop_damping_nm_s_per_rad=4.5,
+    stop_rows="held",
 )
 """Fidelity ``transmission``: serial chains without loops converge in far fewer
 iterations; the drive train and the parallelogram stop are explicit springs of
 5e3 N·m/rad, which need the intermediate's and distal's rotational inertia ×100 and a
 0.5 ms step to stay stable (×10 at 0.25 ms oscillated apart within 40 ms; ×100 at 1 ms
-tunnelled into the fixture within 56 ms). The driver runs at that rate too."""
+tunnelled into the fixture within 56 ms). The driver runs at that rate too. The
+distals' θ3 stops are held (``stop_rows``): with Bullet's lapsing rows a pinch whose
+pads slide on a face with friction stuck part of the way and gave through the stop
+instead, so its grip left the statics at the friction cone's edge (the closed chain's)
+by −1 to +60 % at the stop and grew up to 54 % in the hold with the nut standing."""
 
 
 def settings_for(fidelity: str) -> SimSettings:

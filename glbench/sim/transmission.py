@@ -63,6 +63,7 @@ class GLRobotTransmission(GLRobotBody):
         self._joint_names = [f"{f}_{n}_joint" for f in FINGERS for n in PHALANX_NAMES]
         self._joints = [self.joint[name] for name in self._joint_names]
         self._torque_joints = self._joint_names
+        self._held_rows = [self._joints.index(j) for j in self.held_stops.joints] if self.held_stops else []
         self.nut_start_m = float(nut_position(params, crank_angle(params, *theta)))
         self._nut_target_m = self.nut_start_m
         self._nut_speed_m_s = 0.0
@@ -88,8 +89,9 @@ class GLRobotTransmission(GLRobotBody):
         c = self._c
         p = self.params
         s = self.world.settings
-        if self.held_stops is not None:
-            self.held_stops.apply()
+        states = pb.getJointStates(self.body, self._joints, physicsClientId=c)
+        if self.held_stops is not None:  # the distals' θ3 stops, from the same query
+            self.held_stops.apply([states[i] for i in self._held_rows])
         linkage = self._linkage
         cached = self._crank_cmd
         if cached is None or cached[0] != self._nut_target_m:  # the nut stands still in most steps
@@ -98,7 +100,6 @@ class GLRobotTransmission(GLRobotBody):
         ta_cmd = cached[1]
         ta_dot_cmd = self._nut_speed_m_s / cached[2]
         k = p.spring_stiffness_nm_per_rad
-        states = pb.getJointStates(self.body, self._joints, physicsClientId=c)
         torques: list[float] = []
         force = 0.0
         for i, f in enumerate(FINGERS):

@@ -91,7 +91,8 @@ def gl_robot_squeeze_bench(
 ) -> SqueezeBench:
     """GL-Robot on the force sensor whose centre meets the distal midpoints at θ1 (Fig. 10-A),
     the fingers starting ``open_deg`` of θ1 open of it; the sensor's faces frictionless
-    (the bench's) or with friction ``face_friction`` (the sensing dataset's pinches).
+    (the bench's) or with friction ``face_friction`` (the sensing dataset's pinches, the
+    friction benches), which the set-up states.
     """
     from glbench.mechanism.workspace import parallel_gap
     from glbench.sim.agreement import pinch_rig
@@ -110,7 +111,8 @@ def gl_robot_squeeze_bench(
         return quantise(mean, ForceSensor.RESOLUTION_N)
 
     start = max(rig.robot.params.theta1_min_rad, math.radians(theta1_deg - open_deg))  # pinch_rig's start
-    return SqueezeBench(rig, GraspSetup(gap, start), force, speed_rpm)
+    # the set-up states the face's friction, as a researcher who measured it would
+    return SqueezeBench(rig, GraspSetup(gap, start, face_friction), force, speed_rpm)
 
 
 def open_baseline(cls: type[BaselineGripper], world: World, object_gap_m: float, what: str) -> BaselineGripper:
@@ -155,7 +157,7 @@ def baseline_squeeze_bench(
         pads = rig.pad_normal_n()
         return quantise(sum(pads) / len(pads), ForceSensor.RESOLUTION_N)
 
-    return SqueezeBench(rig, GraspSetup(gap_m), force, speed_rpm)
+    return SqueezeBench(rig, GraspSetup(gap_m, friction=face_friction), force, speed_rpm)
 
 
 @dataclass(frozen=True)
