@@ -157,7 +157,7 @@ tunnelled into the fixture within 56 ms). The driver runs at that rate too. The
 distals' θ3 stops are held (``stop_rows``): with Bullet's lapsing rows a pinch whose
 pads slide on a face with friction stuck part of the way and gave through the stop
 instead, so its grip left the statics at the friction cone's edge (the closed chain's)
-by −1 to +60 % at the stop and grew up to 54 % in the hold with the nut standing."""
+by −1 to +62 % at the stop and grew up to 54 % in the hold with the nut standing."""
 
 
 def settings_for(fidelity: str) -> SimSettings:
