@@ -24,9 +24,12 @@ of the paper's multi-point set-up, Fig. 10-D, reads it):
 * no surge, no switch: 0 (nothing touched);
 * surge, parallel: Eq. 34 in parallel mode at the present θ1 from the encoder with τa
   from the current (:class:`~glbench.sensing.model.ForceLine`, as ``model`` and ``ms``
-  at a fixed θ1; the pads of a compliant object keep closing after the contact);
-* surge and a switch not yet believed: the parallel statics as above, times what the
-  set-up's friction leaves of the first phalanx's force as it creeps on with θ1
+  at a fixed θ1; the pads of a compliant object keep closing after the contact), with
+  the pads sliding on along the object's face, their friction at the set-up's
+  coefficient at the edge of its cone: the frictionless force times 1/(1 + μ·cot θ1)
+  (:attr:`~glbench.sensing.model.ForceLine.friction_factor`);
+* surge and a switch not yet believed: the frictionless parallel statics, times what
+  the set-up's friction leaves of the first phalanx's force as it creeps on with θ1
   closing (:attr:`EnvelopingForce.creep_factor`; 1 where the set-up states none). The
   wrap's statics with the distal off the object has that friction; frictionless and
   with the distal on its stop, it is the parallel statics at the switch angle (the
