@@ -445,3 +445,34 @@ def test_a_pinch_s_pads_slide_on_with_their_friction_at_the_edge_of_its_cone():
             assert current > untold.current_for_force(100.0)
             assert line.force_n(current) == pytest.approx(100.0, rel=1e-3)
         assert ForceLine(t1, friction=0.0).friction_factor == 1.0
+
+
+def test_while_the_motor_stands_the_estimate_holds_what_it_last_moved_at():
+    """A pinch closes at 60 rpm, its current surging at contact; the motor then stops
+    and its current falls back into the self-locking screw's band. The screw holds the
+    nut, so the load is at least what the present current would drive and has not
+    changed without motion: the estimate holds the one the motor last moved at, and
+    follows the current only where it reads more."""
+    from glbench.mechanism.workspace import parallel_gap
+    from glbench.sensing.ms_lstm import STANDING_RAD_S, MSLSTMEstimator
+
+    t1 = math.radians(50.0)
+    est = MSLSTMEstimator(GraspSetup(float(parallel_gap(P, t1)), t1 - math.radians(1.5)))
+    speed, dt = 2.0 * math.pi, 5e-4
+
+    def tick(i: int, current_a: float, moving: bool) -> float:
+        encoder = speed * min(i, 2400) * dt  # it stops turning at 1.2 s
+        reading = DriverReading(i * dt, current_a, encoder, speed if moving else 0.0)
+        return est.update(reading).force_n
+
+    for i in range(2000):  # free closing, then the contact's surge to 1.2 A
+        tick(i, 0.25 + 0.01 * (i % 3), True)
+    for i in range(2000, 2400):
+        moved = tick(i, 1.2, True)
+    assert moved > 20.0  # a parallel contact, estimated
+    for i in range(2400, 2600):  # stopped: the current falls to 1.0 A
+        assert tick(i, 1.0, False) == moved  # the current alone reads less now
+    assert STANDING_RAD_S < speed
+    for i in range(2600, 2800):  # more current than it moved with: the load is at least that
+        pressed = tick(i, 1.5, False)
+    assert pressed > moved

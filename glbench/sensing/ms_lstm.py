@@ -63,6 +63,10 @@ of the paper's multi-point set-up, Fig. 10-D, reads it):
     presses the distal too, it presses where that cylinder's centre projects onto its
     pad line (:func:`wrap_arms`), as in case 2.
 
+While the motor stands (:data:`STANDING_RAD_S`) the estimate is the larger of the above and
+the one at the latest tick it moved: the self-locking screw holds at least what the
+present current would drive, and without motion the load has not changed.
+
 The force is affine in the current at each crank angle; at the switch the estimator
 tabulates the coefficients over the crank's remaining travel (the distal's force, which
 picks the branch, and the summed force of each branch), so that a tick costs four
@@ -84,7 +88,7 @@ import math
 import os
 import pathlib
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -101,7 +105,7 @@ from glbench.mechanism.scalar import LinearTable
 from glbench.mechanism.statics import Stop, constrained_contact_forces, tangential_jacobian
 from glbench.mechanism.workspace import crank_travel, pad_faces, parallel_gap
 from glbench.sensing.base import Estimate, GraspSetup
-from glbench.sensing.features import FeatureStream
+from glbench.sensing.features import Features, FeatureStream
 from glbench.sensing.lstm import FEATURES, PAPER_INPUTS, ModeLSTM
 from glbench.sensing.model import ForceLine, force_line_near, model_current_for_force, theta1_for_gap
 from glbench.sensing.ms import CurrentStatistics, ParallelPath
@@ -131,6 +135,13 @@ MIN_ARM_FRACTION = 0.1
 """A proximal contact closer to O1 than a tenth of L1 is not believed (k1 → 0 makes
 Eq. 34 singular, the paper's k1·k2·k3 ≠ 0); a distal contact arm is kept above a tenth
 of L3 for the same reason."""
+STANDING_RAD_S = 0.2
+"""The motor stands below this speed [rad/s] of the driver's estimate: 2 rpm, a third of
+force feedback's crawl at 60 rpm (a tenth of it, 0.63 rad/s). A self-locked rotor's
+estimate decays to 0 within a few of the speed filter's time constants. The reading's
+own speed decides, so the estimate held is one whose filtered current was all taken
+while the motor moved."""
+
 TURN_IN_RAD = math.radians(6.0)
 """A case-2 switch is believed once the distal has turned in by 6° (θ3 from the encoder
 with θ1 and θ2 locked at the compensated switch angle): the intermediate-first wrap
@@ -573,10 +584,25 @@ class MSLSTMEstimator:
         self._turned_in = False
         """Whether the wrap the switch began is believed: at once in case 3; in case 2 once
         the distal has turned in by :data:`TURN_IN_RAD`."""
+        self._moving_force_n = 0.0
+        """The estimate at the latest tick the motor moved (see :meth:`update`)."""
 
     def update(self, reading: DriverReading) -> Estimate:
-        """One tick (see the module's docs)."""
+        """One tick (see the module's docs). While the motor stands the self-locking screw
+        holds the nut: a load it holds is at least what the present current would drive
+        (the screw cannot be driven back), and without motion it has not changed, so the
+        estimate is the larger of the current's and the one the motor last moved at.
+        """
         feat = self.features.update(reading)
+        estimate = self._estimate(reading, feat)
+        if abs(reading.velocity_rad_s) > STANDING_RAD_S:  # the whole filter window moved
+            self._moving_force_n = estimate.force_n
+        elif estimate.force_n < self._moving_force_n:
+            return replace(estimate, force_n=self._moving_force_n)
+        return estimate
+
+    def _estimate(self, reading: DriverReading, feat: Features) -> Estimate:
+        """The tick's estimate from its current (the module's docs)."""
         f = feat.filtered
         # a switch not yet believed may be a pinch's: the statistics still watch for its contact
         if self.contact_theta1_rad is None and not self._turned_in and self.statistics.update(f.t, f.current_a):
