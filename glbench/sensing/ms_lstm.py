@@ -88,7 +88,7 @@ import math
 import os
 import pathlib
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -598,7 +598,7 @@ class MSLSTMEstimator:
         if abs(reading.velocity_rad_s) > STANDING_RAD_S:  # the whole filter window moved
             self._moving_force_n = estimate.force_n
         elif estimate.force_n < self._moving_force_n:
-            return replace(estimate, force_n=self._moving_force_n)
+            return Estimate(estimate.t, self._moving_force_n, estimate.mode, estimate.theta1_rad)
         return estimate
 
     def _estimate(self, reading: DriverReading, feat: Features) -> Estimate:
