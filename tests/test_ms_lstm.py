@@ -3,6 +3,7 @@ compensation surface, the model file and its errors."""
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 import pickle
@@ -13,6 +14,7 @@ import torch
 
 from glbench.bench.dataset import BLOCK, PINCHES, SENSOR, SequenceSpec, generate, plan_sequences
 from glbench.driver import DriverReading
+from glbench.driver.motor import DEFAULT_MOTOR, MotorParams
 from glbench.errors import ParameterError
 from glbench.mechanism import DEFAULT_PARAMS as P
 from glbench.sensing.base import GraspSetup
@@ -222,7 +224,6 @@ def test_the_enveloping_force_is_the_models_wrap_on_every_graded_cylinder():
     """The estimator's enveloping force at the model's closed wrap, with the current that
     gives τa there, is the model's summed contact force (grasp_statics) on each graded
     cylinder, case 2 (intermediate and distal) and case 3 (proximal and distal) alike."""
-    from glbench.driver.motor import DEFAULT_MOTOR
     from glbench.mechanism.closing import Circle, close_on, grasp_statics
     from glbench.mechanism.drive import actuator_torque
     from glbench.mechanism.kinematics import crank_angle
@@ -457,7 +458,10 @@ def test_while_the_motor_stands_the_estimate_holds_what_it_last_moved_at():
     from glbench.sensing.ms_lstm import STANDING_RAD_S, MSLSTMEstimator
 
     t1 = math.radians(50.0)
-    est = MSLSTMEstimator(GraspSetup(float(parallel_gap(P, t1)), t1 - math.radians(1.5)))
+    # the hold rule alone: a rotor of no inertia to speak of, whose sudden stop hands the screw
+    # no momentum (the acceleration current is the next test's)
+    motor = dataclasses.replace(DEFAULT_MOTOR, rotor_inertia_kg_m2=1e-30)
+    est = MSLSTMEstimator(GraspSetup(float(parallel_gap(P, t1)), t1 - math.radians(1.5)), motor=motor)
     speed, dt = 2.0 * math.pi, 5e-4
 
     def tick(i: int, current_a: float, moving: bool) -> float:
@@ -476,3 +480,46 @@ def test_while_the_motor_stands_the_estimate_holds_what_it_last_moved_at():
     for i in range(2600, 2800):  # more current than it moved with: the load is at least that
         pressed = tick(i, 1.5, False)
     assert pressed > moved
+
+
+def test_the_force_is_the_current_s_less_the_rotor_s_acceleration_current():
+    """The current turns the rotor as well as the screw: a rotor slowing at α hands the
+    screw J·α of its momentum on top of what the current drives, one speeding up takes
+    J·α of it. The estimate reads the current less J·ω̇ / k_t, the encoder's speed
+    change over the current filter's window: along the same encoder path, a current
+    reads what that current plus J·α / k_t reads for a rotor without inertia while the
+    motor slows at α, and what it less J·α / k_t reads while it speeds up."""
+    from glbench.mechanism.workspace import parallel_gap
+    from glbench.sensing.features import AccelerationCurrent
+    from glbench.sensing.ms_lstm import MSLSTMEstimator
+
+    t1 = math.radians(50.0)
+    setup = GraspSetup(float(parallel_gap(P, t1)), t1 - math.radians(1.5))
+    dt, speed, alpha = 5e-4, 2.0 * math.pi, 100.0  # [s], [rad/s], [rad/s²]
+    amps = DEFAULT_MOTOR.rotor_inertia_kg_m2 * alpha / DEFAULT_MOTOR.torque_constant_nm_per_a
+    inertialess = dataclasses.replace(DEFAULT_MOTOR, rotor_inertia_kg_m2=1e-30)
+
+    def encoder(i: int, slope: float) -> float:  # the motor angle: a ramp in speed from 1.2 s
+        ramp = max(0, i - 2400) * dt
+        return speed * i * dt + 0.5 * slope * ramp * ramp
+
+    accel = AccelerationCurrent(DEFAULT_MOTOR)
+    for i in range(2400, 2440):  # slowing at α, once the window and a span before it have filled
+        out = accel.update(DriverReading(i * dt, 1.0, encoder(i, -alpha), 0.0))
+    assert out == pytest.approx(-amps, rel=1e-6)
+
+    def run(slope: float, extra_a: float, motor: MotorParams) -> float:
+        est, force = MSLSTMEstimator(setup, motor=motor), 0.0
+        for i in range(2600):  # free closing, the contact's surge to 1.2 A, the speed ramping from 1.2 s
+            w = speed + slope * max(0, i - 2400) * dt
+            current = 0.25 + 0.01 * (i % 3) if i < 2000 else 1.2 + (extra_a if i >= 2400 else 0.0)
+            force = est.update(DriverReading(i * dt, current, encoder(i, slope), w)).force_n
+        return force
+
+    steady = run(0.0, 0.0, DEFAULT_MOTOR)
+    assert steady > 20.0  # a parallel contact, estimated
+    assert steady == run(0.0, 0.0, inertialess)
+    slowing, speeding = run(-alpha, 0.0, DEFAULT_MOTOR), run(alpha, 0.0, DEFAULT_MOTOR)
+    assert slowing > run(-alpha, 0.0, inertialess) and speeding < run(alpha, 0.0, inertialess)
+    assert slowing == pytest.approx(run(-alpha, amps, inertialess), rel=1e-6)
+    assert speeding == pytest.approx(run(alpha, -amps, inertialess), rel=1e-6)

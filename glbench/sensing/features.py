@@ -14,10 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from glbench.driver.motor import MotorParams
 from glbench.driver.types import DriverReading
 from glbench.sensing.filters import CurrentPipeline, FilteredReading
 
-__all__ = ["SPEED_WINDOW", "FeatureStream", "Features", "batch_features"]
+__all__ = ["SPEED_WINDOW", "AccelerationCurrent", "FeatureStream", "Features", "batch_features"]
 
 SPEED_WINDOW = 10
 """5 ms at the 0.5 ms tick: 31 encoder counts (4096 a turn) at 60 rpm."""
@@ -64,6 +65,48 @@ class FeatureStream:
         (ta, ea), (tb, eb) = self._encoder[0], self._encoder[-1]
         speed = (eb - ea) / (tb - ta) if tb > ta else 0.0
         return Features(f, d, speed)
+
+
+class AccelerationCurrent:
+    """The current the rotor's own acceleration draws, J·ω̇ / k_t [A], over the current
+    pipeline's mean window: the encoder's mean speed over the newest :data:`SPAN`
+    samples less its mean speed as many samples before the window's start, over the
+    time between the two. A decelerating rotor hands its momentum to the screw, so the
+    load takes more torque than the current makes; an accelerating one takes some of the
+    current. The filtered current less this is the current that drives the load.
+
+    Speeds from the encoder rather than the driver's filtered speed reading: a count
+    over :data:`SPAN` samples is 0.13 rad/s at the 0.5 ms tick, 13 rad/s² over the 10 ms
+    window (5 mA); the reading's count over one sample, smoothed over 2 ms, swings
+    several times that.
+
+    Args:
+        motor: the motor's nominal parameters (rotor inertia, torque constant).
+        window: samples the speed's change spans (the mean stage's).
+    """
+
+    SPAN = 6
+    """Samples of each mean speed (3 ms at the 0.5 ms tick)."""
+
+    def __init__(self, motor: MotorParams, window: int = CurrentPipeline.MEAN_WINDOW) -> None:
+        self._amps_per_rad_s2 = motor.rotor_inertia_kg_m2 / motor.torque_constant_nm_per_a
+        self._window = window
+        self._encoder: deque[tuple[float, float]] = deque(maxlen=window + self.SPAN + 1)  # (t, encoder)
+
+    def update(self, reading: DriverReading) -> float:
+        """Take one reading; the acceleration current over the window now [A] (0 until
+        the window and a speed's span before it have filled).
+        """
+        e = self._encoder
+        e.append((reading.t, reading.encoder_rad))
+        if len(e) < e.maxlen:  # type: ignore[operator]
+            return 0.0
+        (t0, e0), (t1, e1) = e[0], e[self.SPAN]
+        (t2, e2), (t3, e3) = e[-1 - self.SPAN], e[-1]
+        if not (t1 > t0 and t3 > t2 and t3 + t2 > t1 + t0):
+            return 0.0
+        accel = ((e3 - e2) / (t3 - t2) - (e1 - e0) / (t1 - t0)) / (0.5 * (t3 + t2 - t1 - t0))
+        return self._amps_per_rad_s2 * accel
 
 
 def batch_features(

@@ -63,6 +63,12 @@ of the paper's multi-point set-up, Fig. 10-D, reads it):
     presses the distal too, it presses where that cylinder's centre projects onto its
     pad line (:func:`wrap_arms`), as in case 2.
 
+The current in each force above is the load's: the filtered current less the current the
+rotor's own acceleration draws, J·ω̇ / k_t from the driver's speed reading over the
+current filter's window (:class:`~glbench.sensing.features.AccelerationCurrent`). A rotor
+slowing against a contact hands the screw its momentum on top of what the current
+drives; one speeding up takes part of the current.
+
 While the motor stands (:data:`STANDING_RAD_S`) the estimate is the larger of the above and
 the one at the latest tick it moved: the self-locking screw holds at least what the
 present current would drive, and without motion the load has not changed.
@@ -105,7 +111,7 @@ from glbench.mechanism.scalar import LinearTable
 from glbench.mechanism.statics import Stop, constrained_contact_forces, tangential_jacobian
 from glbench.mechanism.workspace import crank_travel, pad_faces, parallel_gap
 from glbench.sensing.base import Estimate, GraspSetup
-from glbench.sensing.features import Features, FeatureStream
+from glbench.sensing.features import AccelerationCurrent, Features, FeatureStream
 from glbench.sensing.lstm import FEATURES, PAPER_INPUTS, ModeLSTM
 from glbench.sensing.model import ForceLine, force_line_near, model_current_for_force, theta1_for_gap
 from glbench.sensing.ms import CurrentStatistics, ParallelPath
@@ -573,6 +579,7 @@ class MSLSTMEstimator:
         self.path = ParallelPath(params, start)
         self._crank = _CrankFromEncoder(params, self.path)
         self.features = FeatureStream()
+        self.acceleration = AccelerationCurrent(motor)
         self.statistics = CurrentStatistics()
         self.detector = SwitchDetector(self.model.lstm.streamer(), self.path, self.model.compensation, params)
         self._inputs = len(self.model.lstm.inputs)  # a prefix of FEATURES
@@ -594,15 +601,17 @@ class MSLSTMEstimator:
         estimate is the larger of the current's and the one the motor last moved at.
         """
         feat = self.features.update(reading)
-        estimate = self._estimate(reading, feat)
+        estimate = self._estimate(reading, feat, feat.filtered.current_a - self.acceleration.update(reading))
         if abs(reading.velocity_rad_s) > STANDING_RAD_S:  # the whole filter window moved
             self._moving_force_n = estimate.force_n
         elif estimate.force_n < self._moving_force_n:
             return Estimate(estimate.t, self._moving_force_n, estimate.mode, estimate.theta1_rad)
         return estimate
 
-    def _estimate(self, reading: DriverReading, feat: Features) -> Estimate:
-        """The tick's estimate from its current (the module's docs)."""
+    def _estimate(self, reading: DriverReading, feat: Features, load_a: float) -> Estimate:
+        """The tick's estimate from its current (the module's docs); ``load_a`` is the
+        filtered current less the rotor's acceleration current, the load's share.
+        """
         f = feat.filtered
         # a switch not yet believed may be a pinch's: the statistics still watch for its contact
         if self.contact_theta1_rad is None and not self._turned_in and self.statistics.update(f.t, f.current_a):
@@ -623,7 +632,7 @@ class MSLSTMEstimator:
             self._turned_in = self._enveloping.case == 3 or self._enveloping.distal_angle_rad(ta) >= TURN_IN_RAD
         if self._enveloping is not None and self._turned_in:
             assert switch is not None
-            force = self._enveloping.force_n(ta, f.current_a)
+            force = self._enveloping.force_n(ta, load_a)
             return Estimate(reading.t, force, mode="enveloping", theta1_rad=switch.theta1_rad)
         theta1 = self.path.theta1(f.encoder_rad)
         if self.contact_theta1_rad is None:
@@ -632,9 +641,9 @@ class MSLSTMEstimator:
         # the pads sliding on along the object's face with the set-up's friction
         self._line = force_line_near(self._line, theta1, self.params, self.motor, self.setup.friction)
         if self._enveloping is None:
-            force = self._line.force_n(f.current_a)
+            force = self._line.force_n(load_a)
         else:  # a switch not yet believed: the first contact creeps, with its own friction
-            force = self._line.frictionless_n(f.current_a) * self._enveloping.creep_factor
+            force = self._line.frictionless_n(load_a) * self._enveloping.creep_factor
         return Estimate(reading.t, force, mode="parallel", theta1_rad=theta1)
 
     def current_for_force(self, force_n: float) -> float:
