@@ -172,6 +172,32 @@ def test_the_ring_lands_in_its_band_under_the_oracle_and_the_model():
         assert f["ring_force_n"] == pytest.approx(f["measured_force_n"], rel=0.03), f  # the ring balances the pads
 
 
+def test_the_ring_squeeze_ends_once_the_drive_rests_and_the_oracle_lands_100_n_in_band():
+    """Force feedback slows as the ring gives: the oracle reaches 100 N after 4 s of
+    squeezing, past the fixed 4 s the squeeze once ran. The squeeze now ends half a second
+    after the drive has come to rest, well within its 8 s."""
+    outcome, f = _ring("gl-robot/oracle/force-feedback", 100.0)
+    assert outcome == "success", f
+
+    from glbench.bench.entries import make_controller, make_estimator
+    from glbench.trials.ring import ring_bench
+    from glbench.trials.squeeze import run_squeeze
+
+    entry = parse_entry("gl-robot/oracle/force-feedback")
+    bench = ring_bench("gl-robot", 60.0, "transmission", 1)
+    try:
+        sq = bench.squeeze
+        estimator = make_estimator(entry, sq.setup, sq.sensor_force_n)
+        r = run_squeeze(
+            sq, estimator, make_controller(entry, estimator, 100.0, sq.speed_rpm), 8.0, 0.5, until_rest=True
+        )
+        ended_s = sq.rig.world.t
+    finally:
+        bench.squeeze.rig.world.close()
+    assert 4.0 < ended_s < 6.0
+    assert r.estimated_force_n == pytest.approx(100.0, abs=1.0)
+
+
 def test_current_linear_squeezes_the_ring_off_its_band():
     # the ring's 60 mm width puts GL-Robot at θ1 ≈ 67°, far from the line's 50° calibration
     outcome, f = _ring("gl-robot/current-linear/current-limit", 75.0)

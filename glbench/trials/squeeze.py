@@ -17,7 +17,7 @@ from glbench.control import Controller
 from glbench.sensing.base import Estimator, GraspSetup
 from glbench.sim.baseline import BaselineGripper
 from glbench.sim.world import World
-from glbench.trials.loop import ControlLoop, Rig
+from glbench.trials.loop import ControlLoop, DriveAtRest, Rig
 
 __all__ = [
     "SENSOR_MOUNT",
@@ -176,18 +176,36 @@ class SqueezeResult:
 
 
 def run_squeeze(
-    bench: SqueezeBench, estimator: Estimator, controller: Controller, settle_s: float, average_s: float
+    bench: SqueezeBench,
+    estimator: Estimator,
+    controller: Controller,
+    settle_s: float,
+    average_s: float,
+    *,
+    until_rest: bool = False,
 ) -> SqueezeResult:
-    """Run the control loop for ``settle_s`` [s]; average the last ``average_s``."""
+    """Run the control loop for ``settle_s`` [s]; average the last ``average_s``.
+
+    With ``until_rest`` the squeeze ends ``average_s`` after the drive has come to rest
+    (:class:`~glbench.trials.loop.DriveAtRest`: the grasp has closed and the motor holds
+    or stalls), averaged over that stretch, and runs ``settle_s`` at most.
+    """
     loop = ControlLoop(bench.rig, estimator, controller)
     n_total = max(1, loop.steps(settle_s))
     n_average = min(n_total, max(1, loop.steps(average_s)))
-    sums = [0.0, 0.0, 0.0]
+    rest = DriveAtRest(loop) if until_rest else None
+    end = n_total
+    sums, averaged = [0.0, 0.0, 0.0], 0
     for i in range(n_total):
         reading = loop.tick()
-        if i >= n_total - n_average:
+        if rest is not None and end == n_total and rest(i):
+            end = min(n_total, i + 1 + n_average)
+        if i >= end - n_average:
             assert loop.estimate is not None
             sums[0] += bench.sensor_force_n()
             sums[1] += loop.estimate.force_n
             sums[2] += reading.current_a
-    return SqueezeResult(*(s / n_average for s in sums))
+            averaged += 1
+        if i + 1 >= end:
+            break
+    return SqueezeResult(*(s / averaged for s in sums))

@@ -18,7 +18,9 @@ __all__ = ["Ring"]
 
 class Ring:
     """The elastic ring squeezed at a set force (Fig. 14, 16-B; section IV-A-2): the entry
-    grasps the ring of the object set for ``settle_s``; the ring's deflection is compared
+    grasps the ring of the object set until the drive has come to rest (the grasp has
+    closed: the motor holds or stalls) and for ``average_s`` after, ``settle_s`` at most;
+    the ring's deflection there is compared
     with its calibrated band — the deflections the calibration curve gives for the set
     force ± ``band_rate`` (the paper checks that the squeezed ring's width lies in "the
     standard range obtained by the dynamometer test"). A deflection outside it is the
@@ -36,7 +38,8 @@ class Ring:
         Param("band_rate", "number", "-", "the band's half-width, a fraction of the set force", 0.01, 0.5, 0.05),
         Param("speed_rpm", "number", "rpm", "GL-Robot's closing speed", 10.0, 600.0, 60.0),
         Param("baseline_speed_m_s", "number", "m/s", "a baseline's closing speed (the gap's rate)", 0.005, 0.15, 0.02),
-        Param("settle_s", "number", "s", "how long each squeeze runs", 0.5, 10.0, 4.0),
+        Param("settle_s", "number", "s", "the longest a squeeze runs (it ends average_s after the drive comes to rest)",
+              0.5, 15.0, 8.0),
         Param("average_s", "number", "s", "the last stretch averaged (shorter than settle_s)", 0.05, 2.0, 0.5),
     )  # fmt: skip
     """The parameters, declared once."""
@@ -75,7 +78,7 @@ class Ring:
             sq = bench.squeeze
             estimator = make_estimator(entry, sq.setup, sq.sensor_force_n)
             controller = make_controller(entry, estimator, force, sq.speed_rpm)
-            r = run_squeeze(sq, estimator, controller, params["settle_s"], params["average_s"])
+            r = run_squeeze(sq, estimator, controller, params["settle_s"], params["average_s"], until_rest=True)
             deflection = bench.deflection_m()
         except InvalidSimulation as exc:
             return TrialOutcome("invalid_simulation", {"set_force_n": force, "detail": str(exc)})
