@@ -90,8 +90,8 @@ class AccelerationCurrent:
 
     def __init__(self, motor: MotorParams, window: int = CurrentPipeline.MEAN_WINDOW) -> None:
         self._amps_per_rad_s2 = motor.rotor_inertia_kg_m2 / motor.torque_constant_nm_per_a
-        self._window = window
-        self._encoder: deque[tuple[float, float]] = deque(maxlen=window + self.SPAN + 1)  # (t, encoder)
+        self._size = window + self.SPAN + 1  # the window's samples and a speed's span before it
+        self._encoder: deque[tuple[float, float]] = deque(maxlen=self._size)  # (t, encoder)
 
     def update(self, reading: DriverReading) -> float:
         """Take one reading; the acceleration current over the window now [A] (0 until
@@ -99,7 +99,7 @@ class AccelerationCurrent:
         """
         e = self._encoder
         e.append((reading.t, reading.encoder_rad))
-        if len(e) < e.maxlen:  # type: ignore[operator]
+        if len(e) < self._size:
             return 0.0
         (t0, e0), (t1, e1) = e[0], e[self.SPAN]
         (t2, e2), (t3, e3) = e[-1 - self.SPAN], e[-1]

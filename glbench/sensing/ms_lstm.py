@@ -64,8 +64,8 @@ of the paper's multi-point set-up, Fig. 10-D, reads it):
     pad line (:func:`wrap_arms`), as in case 2.
 
 The current in each force above is the load's: the filtered current less the current the
-rotor's own acceleration draws, J·ω̇ / k_t from the driver's speed reading over the
-current filter's window (:class:`~glbench.sensing.features.AccelerationCurrent`). A rotor
+rotor's own acceleration draws, J·ω̇ / k_t from the encoder's speed over the current
+filter's window (:class:`~glbench.sensing.features.AccelerationCurrent`). A rotor
 slowing against a contact hands the screw its momentum on top of what the current
 drives; one speeding up takes part of the current.
 
