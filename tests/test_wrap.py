@@ -58,28 +58,31 @@ def test_force_feedback_wraps_hold_wherever_the_current_limit_does(tmp_path):
             assert by[(e, a, f)]["outcome"] == "success", (e, a, f, by[(e, a, f)])
 
 
-def _squeezes(tmp_path, traces: bool):
-    # one repeat each, as the sensing suite runs them
+@pytest.fixture(scope="module")
+def squeezes(tmp_path_factory):
+    """The multi-point squeezes, family and held out, one repeat each as the sensing suite
+    runs them, with their traces: (the trials, the run's folder)."""
+    out = tmp_path_factory.mktemp("multi-point")
     tasks = tuple(
         replace(load_task(n), repeats=1) for n in ("squeeze-enveloping-family", "squeeze-enveloping-held-out")
     )
     suite = SuiteSpec("multi-point", tasks, entries=("gl-robot/ms-lstm/force-feedback",))
-    report = run_suite(suite, tmp_path, workers=2, progress=None, traces=traces)
-    return load_report(report)["trials"]
+    report = run_suite(suite, out, workers=2, progress=None, traces=True)
+    return load_report(report)["trials"], out
 
 
-def test_the_wrap_rests_on_two_phalanges_of_each_finger(tmp_path):
+def test_the_wrap_rests_on_two_phalanges_of_each_finger(squeezes):
     """Enveloping grasps at ≥ 100 N on the cylinders of 30°–50°: at least two phalanges
     of each finger carry ≥ 5 % of that finger's force in ≥ 80 % of them (the paper's
     Figs. 2-B and 10-D), read from the traces' ground truth over each squeeze's last
     0.5 s."""
-    trials = _squeezes(tmp_path, traces=True)
+    trials, out = squeezes
     counted = two = 0
     for t in trials:
         angle, force = t["point"]["theta1_deg"], t["point"]["set_force_n"]
         if not (30.0 <= angle <= 50.0 and force >= 100.0) or t["outcome"] != "success":
             continue
-        columns, _ = read_parquet(tmp_path / "traces" / f"{t['trial_id']}.parquet")
+        columns, _ = read_parquet(out / "traces" / f"{t['trial_id']}.parquet")
         last = columns["t"] >= columns["t"].max() - 0.5
         ok = True
         for finger in ("r", "l"):
@@ -94,14 +97,14 @@ def test_the_wrap_rests_on_two_phalanges_of_each_finger(tmp_path):
     assert counted and two >= 0.8 * counted
 
 
-def test_the_multi_point_estimate_against_the_papers(tmp_path):
+@pytest.mark.parametrize("task", ["squeeze-enveloping-family", "squeeze-enveloping-held-out"])
+def test_the_multi_point_estimate_against_the_papers(squeezes, task):
     """The paper's Table IV: the multi-point estimate within 2.9 N, 2.15 % of the
     cylinder's dynamometer, on the training family and held out."""
-    trials = _squeezes(tmp_path, traces=False)
-    for task in ("squeeze-enveloping-family", "squeeze-enveloping-held-out"):
-        rows = [t for t in trials if t["task"] == task and t["outcome"] == "success"]
-        errors = [abs(t["figures"]["estimate_error_n"]) for t in rows]
-        rates = [abs(t["figures"]["estimate_error_n"]) / t["figures"]["measured_force_n"] for t in rows]
-        mean, rate = sum(errors) / len(errors), sum(rates) / len(rates)
-        print(f"{task}: {len(rows)} squeezes, estimate error {mean:.2f} N, {100 * rate:.2f} % (paper < 2.9 N, 2.15 %)")
-        assert mean < 2.9 and rate < 0.0215
+    trials, _ = squeezes
+    rows = [t for t in trials if t["task"] == task and t["outcome"] == "success"]
+    errors = [abs(t["figures"]["estimate_error_n"]) for t in rows]
+    rates = [abs(t["figures"]["estimate_error_n"]) / t["figures"]["measured_force_n"] for t in rows]
+    mean, rate = sum(errors) / len(errors), sum(rates) / len(rates)
+    print(f"{task}: {len(rows)} squeezes, estimate error {mean:.2f} N, {100 * rate:.2f} % (paper < 2.9 N, 2.15 %)")
+    assert mean < 2.9 and rate < 0.0215
