@@ -193,19 +193,12 @@ def run_squeeze(
     loop = ControlLoop(bench.rig, estimator, controller)
     n_total = max(1, loop.steps(settle_s))
     n_average = min(n_total, max(1, loop.steps(average_s)))
-    rest = DriveAtRest(loop) if until_rest else None
-    end = n_total
-    sums, averaged = [0.0, 0.0, 0.0], 0
-    for i in range(n_total):
+    loop.run((n_total - n_average) * loop.dt_s, DriveAtRest(loop) if until_rest else None)
+    sums = [0.0, 0.0, 0.0]
+    for _ in range(n_average):
         reading = loop.tick()
-        if rest is not None and end == n_total and rest(i):
-            end = min(n_total, i + 1 + n_average)
-        if i >= end - n_average:
-            assert loop.estimate is not None
-            sums[0] += bench.sensor_force_n()
-            sums[1] += loop.estimate.force_n
-            sums[2] += reading.current_a
-            averaged += 1
-        if i + 1 >= end:
-            break
-    return SqueezeResult(*(s / averaged for s in sums))
+        assert loop.estimate is not None
+        sums[0] += bench.sensor_force_n()
+        sums[1] += loop.estimate.force_n
+        sums[2] += reading.current_a
+    return SqueezeResult(*(s / n_average for s in sums))
